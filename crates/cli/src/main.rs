@@ -1,0 +1,34 @@
+//! `perform-cli`: the command-line front end of PERFORM.
+//!
+//! Every subcommand lives in its own module; this file only parses arguments, dispatches and
+//! maps outcomes to exit codes (0 success, 1 a failed evaluation such as "no path", 2 bad input).
+#![allow(clippy::print_stdout, clippy::print_stderr)]
+
+mod exit;
+mod fis;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Plan, simulate and score autonomous marine-vehicle missions.
+#[derive(Debug, Parser)]
+#[command(name = "perform-cli", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Evaluate, sweep and check interval type-2 fuzzy systems.
+    #[command(subcommand)]
+    Fis(fis::FisCommand),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let outcome = match cli.command {
+        Command::Fis(cmd) => fis::run(cmd),
+    };
+    exit::finish(outcome)
+}

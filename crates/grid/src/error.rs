@@ -1,0 +1,67 @@
+//! The grid crate's error type.
+
+use crate::Real;
+
+/// Everything that can go wrong building, loading or querying a grid.
+///
+/// Each variant names the offending value; messages are lowercase and say what to change.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum GridError {
+    /// The cell size is zero, negative, NaN or infinite. Give a positive resolution in metres.
+    #[error("resolution must be a positive number of metres, got {resolution}")]
+    InvalidResolution {
+        /// The rejected resolution.
+        resolution: Real,
+    },
+    /// A grid with no columns or no rows. Give a width and a height of at least one cell.
+    #[error("grid must have at least one cell, got {width} x {height}")]
+    EmptyGrid {
+        /// Requested columns.
+        width: u32,
+        /// Requested rows.
+        height: u32,
+    },
+    /// The grid would exceed the cell budget. Coarsen the resolution, shrink the area, or
+    /// raise the bound if the machine has the memory.
+    #[error("grid of {width} x {height} cells exceeds the limit of {max_cells} cells")]
+    TooManyCells {
+        /// Requested columns.
+        width: u64,
+        /// Requested rows.
+        height: u64,
+        /// The bound in force.
+        max_cells: u64,
+    },
+    /// A coordinate or size is NaN or infinite.
+    #[error("{what} must be finite")]
+    NonFinite {
+        /// What held the bad number, e.g. "circle radius".
+        what: String,
+    },
+    /// A shape is degenerate: non-positive size, too few distinct vertices, self-intersecting
+    /// polygon, and so on.
+    #[error("invalid {shape}: {reason}")]
+    InvalidShape {
+        /// The shape kind.
+        shape: &'static str,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// ASCII art with ragged rows or an unknown character.
+    #[error("ascii grid line {line}, column {column}: {reason}")]
+    AsciiParse {
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A layer or grid whose geometry differs from the one it is combined with.
+    #[error("grid geometries differ: {reason}")]
+    GeometryMismatch {
+        /// How they differ.
+        reason: String,
+    },
+}

@@ -1,0 +1,69 @@
+//! Occupancy grids for marine path planning, and the world frame every PERFORM crate uses.
+//!
+//! The principal types are [`GridGeometry`] (resolution, origin, size and the world <-> cell
+//! conversions), [`OccupancyGrid`] (a [`CellState`] and a `u8` cost per cell), [`Obstacle`]
+//! (obstacles as exact parry2d shapes) and the [`CollisionChecker`] trait that planners query.
+//!
+//! # Frame and conventions
+//!
+//! This section is the one place the frame is defined; every crate of the workspace uses it.
+//!
+//! - **Units** are SI: metres, seconds, radians (degrees only where a format demands them).
+//! - **World frame**: right-handed, x east, y north (ENU as in ROS REP-103), in metres.
+//! - **Heading** (yaw) is in radians, counter-clockwise from east (the +x axis), wrapped to
+//!   (-pi, pi] by [`wrap_angle`]. A heading of 0 points east, pi/2 north. MOOS-IvP and most
+//!   marine logs use *compass* degrees instead (0 = north, clockwise); convert with
+//!   [`yaw_to_compass_deg`] and [`compass_deg_to_yaw`] (heading_deg = (90 - yaw_deg) mod 360).
+//! - **Cells**: [`GridGeometry::origin`] is the world position of the south-west (lower-left)
+//!   *corner* of cell (0, 0), as in a ROS `map.yaml`. Cell `(x, y)` has column `x` counting
+//!   east and row `y` counting north; it covers the half-open square
+//!   `[ox + x r, ox + (x + 1) r) x [oy + y r, oy + (y + 1) r)` for resolution `r`, and its centre
+//!   is at `(ox + (x + 0.5) r, oy + (y + 0.5) r)`. A grid whose cell centres sit on integer
+//!   metres (the dissertation's 1 m grids with start (0, 0)) has origin (-0.5, -0.5).
+//! - **Storage** is row-major from cell (0, 0): index `y * width + x`, like
+//!   `nav_msgs/OccupancyGrid`. Image and Moving AI files store the top row first; their
+//!   loaders flip rows so that row 0 is always the southern edge.
+//! - **Float type**: [`Real`] = `f64` everywhere, with the nalgebra that parry re-exports
+//!   ([`na`]).
+//!
+//! # Example
+//!
+//! ```
+//! use grid::{CellState, GridGeometry, OccupancyGrid, Point, Cell};
+//!
+//! // A 50 x 100 m area at 1 m cells whose cell centres are the integer metres.
+//! let geometry = GridGeometry::new(Point::new(-0.5, -0.5), 1.0, 50, 100)?;
+//! let mut grid = OccupancyGrid::new(geometry, CellState::Free)?;
+//! let cell = grid.geometry().world_to_cell(Point::new(49.2, 98.7)).unwrap();
+//! assert_eq!(cell, Cell::new(49, 99));
+//! assert_eq!(grid.geometry().cell_center(cell), Point::new(49.0, 99.0));
+//! grid.set_state(cell, CellState::Occupied);
+//! assert!(!grid.is_free(cell));
+//! # Ok::<(), grid::GridError>(())
+//! ```
+#![deny(missing_docs)]
+
+mod checker;
+mod error;
+mod frame;
+mod obstacle;
+mod occupancy;
+
+pub use checker::CollisionChecker;
+pub use error::GridError;
+pub use frame::{
+    Cell, DEFAULT_MAX_CELLS, GridGeometry, compass_deg_to_yaw, wrap_angle, yaw_to_compass_deg,
+};
+pub use obstacle::Obstacle;
+pub use occupancy::{CellState, OccupancyGrid};
+
+/// The one float type of the workspace.
+pub type Real = f64;
+/// parry2d (f64 build), re-exported so downstream crates share one version.
+pub use parry2d_f64 as parry;
+/// The nalgebra that parry2d re-exports; use this one, never a separate nalgebra.
+pub use parry2d_f64::na;
+/// A point in the world frame, metres.
+pub type Point = na::Point2<Real>;
+/// A vector in the world frame (metres, or a force or velocity in world axes).
+pub type Vector = na::Vector2<Real>;

@@ -1,0 +1,68 @@
+//! The planners' error type.
+
+use grid::{Point, Real};
+
+/// Why a planner returned no plan.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum PlanError {
+    /// The start is outside the map or in a blocked cell. Move the start or reduce the
+    /// obstacle buffer.
+    #[error("start ({x:.3}, {y:.3}) is blocked or outside the map", x = start.x, y = start.y)]
+    StartBlocked {
+        /// The rejected start.
+        start: Point,
+    },
+    /// The goal is outside the map or in a blocked cell.
+    #[error("goal ({x:.3}, {y:.3}) is blocked or outside the map", x = goal.x, y = goal.y)]
+    GoalBlocked {
+        /// The rejected goal.
+        goal: Point,
+    },
+    /// A coordinate or tolerance is NaN or infinite.
+    #[error("{what} must be finite")]
+    NonFinite {
+        /// Which input.
+        what: &'static str,
+    },
+    /// The planner searched the whole reachable space and the goal is not in it. Only
+    /// complete planners return this.
+    #[error("no path exists from start to goal (searched {explored} states)")]
+    NoPath {
+        /// States expanded before giving up.
+        explored: u64,
+    },
+    /// The planner stopped at its iteration, sample or time budget without a path. A larger
+    /// budget may succeed.
+    #[error("no path found within the budget of {budget} {unit}")]
+    BudgetExhausted {
+        /// The budget that ran out.
+        budget: u64,
+        /// What the budget counts ("iterations", "samples", "steps").
+        unit: &'static str,
+    },
+    /// The potential-field descent stopped where the net force vanishes short of the goal.
+    #[error("trapped in a local minimum at ({x:.3}, {y:.3}), {distance:.3} m from the goal", x = point.x, y = point.y)]
+    LocalMinimum {
+        /// Where the vehicle got stuck.
+        point: Point,
+        /// Remaining straight-line distance to the goal, metres.
+        distance: Real,
+    },
+    /// The potential-field descent keeps revisiting the same region without progress.
+    #[error("oscillating around ({x:.3}, {y:.3}) without reaching the goal", x = point.x, y = point.y)]
+    Oscillation {
+        /// Centre of the oscillation.
+        point: Point,
+    },
+    /// A planner parameter is out of its range.
+    #[error("parameter {name} = {value} is invalid: {reason}")]
+    InvalidParameter {
+        /// Parameter name as in TOML and on the command line.
+        name: &'static str,
+        /// The rejected value, printed.
+        value: String,
+        /// The accepted range or rule.
+        reason: &'static str,
+    },
+}
