@@ -1,6 +1,7 @@
 //! The grid crate's error type.
 
 use crate::Real;
+use std::path::PathBuf;
 
 /// Everything that can go wrong building, loading or querying a grid.
 ///
@@ -62,6 +63,37 @@ pub enum GridError {
     #[error("grid geometries differ: {reason}")]
     GeometryMismatch {
         /// How they differ.
+        reason: String,
+    },
+    /// A file could not be read or written. Check the path and its permissions.
+    #[error("cannot access {path:?}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A Moving AI `.map` file is malformed: a bad header, a row of the wrong length, too few
+    /// rows, or a terrain character outside `.G S @ O T W`.
+    #[error("moving ai map {source_name}, line {line}: {reason}")]
+    MovingAiMap {
+        /// The file (or `<string>` when parsed from memory).
+        source_name: String,
+        /// 1-based line.
+        line: usize,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A Moving AI `.scen` file is malformed: a missing `version` line, a line without nine
+    /// fields, a number that does not parse, or a start or goal outside the map.
+    #[error("moving ai scenario {source_name}, line {line}: {reason}")]
+    MovingAiScenario {
+        /// The file (or `<string>` when parsed from memory).
+        source_name: String,
+        /// 1-based line.
+        line: usize,
+        /// What is wrong.
         reason: String,
     },
 }

@@ -46,6 +46,7 @@
 mod checker;
 mod error;
 mod frame;
+pub mod movingai;
 mod obstacle;
 mod occupancy;
 
