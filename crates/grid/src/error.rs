@@ -96,4 +96,30 @@ pub enum GridError {
         /// What is wrong.
         reason: String,
     },
+    /// A parry shape type the closed-form queries do not support. Use balls, cuboids,
+    /// convex polygons, triangles or compounds of them.
+    #[error(
+        "unsupported parry shape {shape_type}; use a ball, cuboid, convex polygon, triangle or compound"
+    )]
+    UnsupportedShape {
+        /// parry's name for the shape type.
+        shape_type: String,
+    },
+    /// A buffer, vehicle radius or inflation radius that is negative, NaN or infinite.
+    #[error("{what} must be a finite number of metres >= 0, got {value}")]
+    InvalidInflation {
+        /// Which quantity, e.g. "buffer".
+        what: &'static str,
+        /// The rejected value.
+        value: Real,
+    },
+    /// Map bounds that are not finite or whose north-east corner is not north-east of the
+    /// south-west one.
+    #[error("bounds must be finite with min < max, got min {min:?} and max {max:?}")]
+    InvalidBounds {
+        /// South-west corner given.
+        min: [Real; 2],
+        /// North-east corner given.
+        max: [Real; 2],
+    },
 }

@@ -46,11 +46,14 @@
 mod checker;
 mod error;
 mod frame;
+pub mod los;
 pub mod movingai;
 mod obstacle;
 mod occupancy;
+mod predicates;
+mod shape;
 
-pub use checker::CollisionChecker;
+pub use checker::{CollisionChecker, ShapeChecker};
 pub use error::GridError;
 pub use frame::{
     Cell, DEFAULT_MAX_CELLS, GridGeometry, compass_deg_to_yaw, wrap_angle, yaw_to_compass_deg,

@@ -278,7 +278,7 @@ fn segments_intersect(a: [Real; 2], b: [Real; 2], c: [Real; 2], d: [Real; 2]) ->
 }
 
 /// Ear-clipping triangulation of a simple polygon; `None` if no ear can be found.
-fn ear_clip(points: &[[Real; 2]]) -> Option<Vec<[[Real; 2]; 3]>> {
+pub(crate) fn ear_clip(points: &[[Real; 2]]) -> Option<Vec<[[Real; 2]; 3]>> {
     let mut idx: Vec<usize> = (0..points.len()).collect();
     if signed_area(points) < 0.0 {
         idx.reverse();

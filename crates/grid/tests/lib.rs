@@ -1,4 +1,6 @@
 //! Integration tests of the grid crate, one module per topic.
 
+mod checker;
 mod common;
+mod los;
 mod movingai;
