@@ -122,4 +122,67 @@ pub enum GridError {
         /// North-east corner given.
         max: [Real; 2],
     },
+    /// A TOML file that does not parse or does not match the expected fields and types.
+    #[error("{source_name}:{line}:{column}: {message}")]
+    Toml {
+        /// The file (or the name given for text parsed from memory).
+        source_name: String,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// The parser's explanation, saying what was expected.
+        message: String,
+    },
+    /// An obstacle `kind` the map format does not know.
+    #[error(
+        "{source_name}:{line}:{column}: unknown obstacle kind {kind:?}, expected one of rectangle, rotated-rectangle, circle, convex-polygon, polygon"
+    )]
+    UnknownShapeKind {
+        /// The file.
+        source_name: String,
+        /// 1-based line of the obstacle.
+        line: usize,
+        /// 1-based column of the obstacle.
+        column: usize,
+        /// The kind as written.
+        kind: String,
+    },
+    /// An obstacle in a map file that parses but is invalid (NaN, degenerate, crossing
+    /// edges); the source says what is wrong.
+    #[error("{source_name}:{line}:{column}: obstacle {index} is invalid")]
+    InvalidObstacle {
+        /// The file.
+        source_name: String,
+        /// 1-based line of the obstacle.
+        line: usize,
+        /// 1-based column of the obstacle.
+        column: usize,
+        /// 0-based position in the obstacle list.
+        index: usize,
+        /// The validation error.
+        #[source]
+        source: Box<GridError>,
+    },
+    /// A map file field with a value that parses but makes no sense (start outside the map,
+    /// negative buffer, a size that is not a whole number of cells, ...).
+    #[error("{source_name}:{line}:{column}: {field} {reason}")]
+    InvalidMapField {
+        /// The file.
+        source_name: String,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// The field name.
+        field: &'static str,
+        /// What is wrong and what is expected.
+        reason: String,
+    },
+    /// A map file whose extension names no format this crate reads.
+    #[error("{path:?}: unknown map format; expected .toml, .map, .yaml or .yml")]
+    UnknownMapFormat {
+        /// The file.
+        path: PathBuf,
+    },
 }

@@ -47,10 +47,12 @@ mod checker;
 mod error;
 mod frame;
 pub mod los;
+pub mod map;
 pub mod movingai;
 mod obstacle;
 mod occupancy;
 mod predicates;
+pub mod raster;
 mod shape;
 
 pub use checker::{CollisionChecker, ShapeChecker};
@@ -58,6 +60,7 @@ pub use error::GridError;
 pub use frame::{
     Cell, DEFAULT_MAX_CELLS, GridGeometry, compass_deg_to_yaw, wrap_angle, yaw_to_compass_deg,
 };
+pub use map::{Map, PlannerParams};
 pub use obstacle::Obstacle;
 pub use occupancy::{CellState, OccupancyGrid};
 

@@ -3,4 +3,5 @@
 mod checker;
 mod common;
 mod los;
+mod map;
 mod movingai;

@@ -1,0 +1,685 @@
+//! The world model: an inflated occupancy grid together with the true obstacles, the
+//! buffer, the vehicle radius, an optional start and goal and planner parameters.
+//!
+//! # Map TOML
+//!
+//! ```toml
+//! name = "two obstacles"          # optional
+//! resolution = 1.0                # cell side, m (default 1)
+//! origin = [-0.5, -0.5]           # south-west corner of cell (0, 0), m (default [0, 0])
+//! width = 50                      # cells; or `size = [50.0, 100.0]` in metres
+//! height = 100                    # cells
+//! buffer = 2.0                    # safety zone around every obstacle, m (default 0)
+//! vehicle_radius = 0.0            # footprint radius, m (default 0: a point vehicle)
+//! start = [0.0, 0.0]              # optional, m
+//! goal = [49.0, 99.0]             # optional, m
+//!
+//! [[obstacles]]
+//! kind = "rectangle"              # rectangle | rotated-rectangle | circle | convex-polygon | polygon
+//! min = [10.0, 20.0]
+//! max = [40.0, 25.0]
+//!
+//! [planners.astar]                # optional, free-form: passed to the planner registry
+//! connection_distance = 10
+//! ```
+//!
+//! The grid is rasterised with inflation radius `buffer + vehicle_radius` (see
+//! [`crate::raster`] for the rule). Errors name the file, line and column.
+
+use crate::checker::check_radius;
+use crate::{
+    Cell, CellState, GridError, GridGeometry, Obstacle, OccupancyGrid, Point, Real, ShapeChecker,
+};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// Planner parameters from a map file: planner name -> parameter name -> value as text
+/// (TOML strings unquoted, other values as TOML writes them), ready for a `name=value`
+/// registry.
+pub type PlannerParams = BTreeMap<String, BTreeMap<String, String>>;
+
+/// An inflated occupancy grid with the true obstacles it came from.
+///
+/// Built from shapes ([`Map::new`], [`Map::from_toml_str`], [`Map::load`]) or from a raster
+/// ([`Map::from_raster`], [`Map::from_ascii`]); a raster map has no shapes, and its true
+/// obstacles are the occupied cells of [`Map::base_grid`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Map {
+    name: Option<String>,
+    grid: OccupancyGrid,
+    base: OccupancyGrid,
+    obstacles: Vec<Obstacle>,
+    buffer: Real,
+    vehicle_radius: Real,
+    start: Option<Point>,
+    goal: Option<Point>,
+    planners: PlannerParams,
+    raster: bool,
+}
+
+impl Map {
+    /// A map on `geometry` with `obstacles`, each grown by `buffer + vehicle_radius` metres.
+    ///
+    /// ```
+    /// use grid::{Cell, GridGeometry, Map, Obstacle, Point};
+    /// let g = GridGeometry::new(Point::new(-0.5, -0.5), 1.0, 20, 20)?;
+    /// let wall = Obstacle::Rectangle { min: [5.0, 0.0], max: [6.0, 10.0] };
+    /// let map = Map::new(g, vec![wall], 2.0, 0.0)?;
+    /// assert!(!map.grid().is_free(Cell::new(3, 5))); // 2 m from the wall: inside the buffer
+    /// assert!(map.grid().is_free(Cell::new(2, 5)));
+    /// assert!(map.base_grid().is_free(Cell::new(4, 5))); // the true wall starts at x = 5
+    /// # Ok::<(), grid::GridError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// Shape validation errors; [`GridError::InvalidInflation`] for a negative or non-finite
+    /// buffer or radius.
+    pub fn new(
+        geometry: GridGeometry,
+        obstacles: Vec<Obstacle>,
+        buffer: Real,
+        vehicle_radius: Real,
+    ) -> Result<Self, GridError> {
+        check_radius("buffer", buffer)?;
+        check_radius("vehicle radius", vehicle_radius)?;
+        let mut base = OccupancyGrid::new(geometry, CellState::Free)?;
+        base.rasterise(&obstacles, 0.0)?;
+        let mut grid = OccupancyGrid::new(geometry, CellState::Free)?;
+        grid.rasterise(&obstacles, buffer + vehicle_radius)?;
+        Ok(Self {
+            name: None,
+            grid,
+            base,
+            obstacles,
+            buffer,
+            vehicle_radius,
+            start: None,
+            goal: None,
+            planners: PlannerParams::new(),
+            raster: false,
+        })
+    }
+
+    /// A map from a raster of true obstacles (a Moving AI, image or ASCII grid): occupied
+    /// cells are inflated by `buffer + vehicle_radius` as closed squares
+    /// ([`OccupancyGrid::inflated`]); unknown cells stay unknown.
+    ///
+    /// # Errors
+    /// [`GridError::InvalidInflation`].
+    pub fn from_raster(
+        base: OccupancyGrid,
+        buffer: Real,
+        vehicle_radius: Real,
+    ) -> Result<Self, GridError> {
+        check_radius("buffer", buffer)?;
+        check_radius("vehicle radius", vehicle_radius)?;
+        let grid = base.inflated(buffer + vehicle_radius)?;
+        Ok(Self {
+            name: None,
+            grid,
+            base,
+            obstacles: Vec::new(),
+            buffer,
+            vehicle_radius,
+            start: None,
+            goal: None,
+            planners: PlannerParams::new(),
+            raster: true,
+        })
+    }
+
+    /// A raster map from ASCII art as [`OccupancyGrid::from_ascii`] reads it, with no
+    /// inflation; `S` and `G` mark the start and goal cells (free), at their centres.
+    ///
+    /// ```
+    /// use grid::{Map, Point};
+    /// let map = Map::from_ascii("S.#\n..G", Point::origin(), 1.0)?;
+    /// assert_eq!(map.start(), Some(Point::new(0.5, 1.5)));
+    /// assert_eq!(map.goal(), Some(Point::new(2.5, 0.5)));
+    /// # Ok::<(), grid::GridError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`OccupancyGrid::from_ascii`], and [`GridError::AsciiParse`] for a second `S` or
+    /// `G`.
+    pub fn from_ascii(text: &str, origin: Point, resolution: Real) -> Result<Self, GridError> {
+        let mut start = None;
+        let mut goal = None;
+        let mut cleaned = String::with_capacity(text.len());
+        for (line_no, line) in text.lines().enumerate() {
+            for (col, ch) in line.chars().enumerate() {
+                let slot = match ch {
+                    'S' => Some(&mut start),
+                    'G' => Some(&mut goal),
+                    _ => None,
+                };
+                if let Some(slot) = slot {
+                    if slot.is_some() {
+                        return Err(GridError::AsciiParse {
+                            line: line_no + 1,
+                            column: col + 1,
+                            reason: format!("second {ch:?}; mark one start and one goal"),
+                        });
+                    }
+                    *slot = Some((line_no, col));
+                    cleaned.push('.');
+                } else {
+                    cleaned.push(ch);
+                }
+            }
+            cleaned.push('\n');
+        }
+        let grid = OccupancyGrid::from_ascii(&cleaned, origin, resolution)?;
+        // Rows count from the first non-blank line, as `from_ascii` does.
+        let first = text.lines().position(|l| !l.trim().is_empty()).unwrap_or(0);
+        let h = grid.geometry().height() as usize;
+        let geometry = *grid.geometry();
+        let centre = |(line, col): (usize, usize)| {
+            geometry.cell_center(Cell::new(col as i32, (h - 1 - (line - first)) as i32))
+        };
+        let mut map = Self::from_raster(grid, 0.0, 0.0)?;
+        map.start = start.map(centre);
+        map.goal = goal.map(centre);
+        Ok(map)
+    }
+
+    /// Parses a map TOML (format in the [module docs](crate::map)); `source_name` (usually
+    /// the file path) appears in errors.
+    ///
+    /// # Errors
+    /// [`GridError::Toml`] for syntax errors, unknown or missing fields and wrong types;
+    /// [`GridError::UnknownShapeKind`]; [`GridError::InvalidObstacle`] for a shape that
+    /// fails validation; [`GridError::InvalidMapField`] for a bad size, start or goal; each
+    /// with line and column.
+    pub fn from_toml_str(text: &str, source_name: &str) -> Result<Self, GridError> {
+        let loc = Locator { text, source_name };
+        let raw: RawMap = toml::from_str(text).map_err(|e| loc.toml_error(&e))?;
+        loc.build(raw)
+    }
+
+    /// Reads a map: TOML (`.toml`) or Moving AI (`.map`, 1 m cells with origin (0, 0)), chosen
+    /// by extension.
+    ///
+    /// # Errors
+    /// [`GridError::Io`], [`GridError::UnknownMapFormat`] for another extension, and the
+    /// format's own parse errors.
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, GridError> {
+        let path = path.as_ref();
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("toml") => {
+                let text = crate::movingai::read_text(path)?;
+                Self::from_toml_str(&text, &path.display().to_string())
+            }
+            Some("map") => Self::from_raster(crate::movingai::load_map(path)?, 0.0, 0.0),
+            _ => Err(GridError::UnknownMapFormat {
+                path: path.to_path_buf(),
+            }),
+        }
+    }
+
+    /// Renders the map as TOML that [`Map::from_toml_str`] reads back to an equal map.
+    /// Raster maps have no shapes to write: `None`.
+    pub fn to_toml_string(&self) -> Option<String> {
+        if self.raster {
+            return None;
+        }
+        let g = self.grid.geometry();
+        let planners = self
+            .planners
+            .iter()
+            .map(|(k, v)| {
+                let table: toml::Table = v
+                    .iter()
+                    .map(|(pk, pv)| (pk.clone(), toml_value_from_text(pv)))
+                    .collect();
+                (k.clone(), table)
+            })
+            .collect();
+        let raw = RawMapOut {
+            name: self.name.clone(),
+            resolution: g.resolution(),
+            origin: [g.origin().x, g.origin().y],
+            width: g.width(),
+            height: g.height(),
+            buffer: self.buffer,
+            vehicle_radius: self.vehicle_radius,
+            start: self.start.map(|p| [p.x, p.y]),
+            goal: self.goal.map(|p| [p.x, p.y]),
+            obstacles: self.obstacles.clone(),
+            planners,
+        };
+        toml::to_string(&raw).ok()
+    }
+
+    /// The occupancy grid planners search: obstacles inflated by
+    /// [`Map::inflation_radius`].
+    pub fn grid(&self) -> &OccupancyGrid {
+        &self.grid
+    }
+
+    /// Mutable access to the planning grid (for example to set the cost layer).
+    pub fn grid_mut(&mut self) -> &mut OccupancyGrid {
+        &mut self.grid
+    }
+
+    /// The true obstacles rasterised without inflation (cells whose centre lies in a shape),
+    /// or the raster a raster map was loaded from.
+    pub fn base_grid(&self) -> &OccupancyGrid {
+        &self.base
+    }
+
+    /// The grid's placement and size.
+    pub fn geometry(&self) -> &GridGeometry {
+        self.grid.geometry()
+    }
+
+    /// Whether the map came from a raster (no shapes).
+    pub fn is_raster(&self) -> bool {
+        self.raster
+    }
+
+    /// The true (uninflated) obstacle shapes; empty for a raster map.
+    pub fn obstacles(&self) -> &[Obstacle] {
+        &self.obstacles
+    }
+
+    /// Safety buffer around obstacles, m.
+    pub fn buffer(&self) -> Real {
+        self.buffer
+    }
+
+    /// Vehicle footprint radius, m.
+    pub fn vehicle_radius(&self) -> Real {
+        self.vehicle_radius
+    }
+
+    /// `buffer + vehicle_radius`: how far a point vehicle's reference point must stay from
+    /// every true obstacle.
+    pub fn inflation_radius(&self) -> Real {
+        self.buffer + self.vehicle_radius
+    }
+
+    /// The map's name, if it has one.
+    pub fn name(&self) -> Option<&str> {
+        self.name.as_deref()
+    }
+
+    /// Sets the name.
+    pub fn set_name(&mut self, name: Option<String>) {
+        self.name = name;
+    }
+
+    /// Start position in metres, if given.
+    pub fn start(&self) -> Option<Point> {
+        self.start
+    }
+
+    /// Goal position in metres, if given.
+    pub fn goal(&self) -> Option<Point> {
+        self.goal
+    }
+
+    /// Sets the start and goal (either may be `None`).
+    ///
+    /// # Errors
+    /// [`GridError::NonFinite`] for a NaN or infinite coordinate.
+    pub fn set_start_goal(
+        &mut self,
+        start: Option<Point>,
+        goal: Option<Point>,
+    ) -> Result<(), GridError> {
+        for (what, p) in [("start", start), ("goal", goal)] {
+            if let Some(p) = p
+                && !(p.x.is_finite() && p.y.is_finite())
+            {
+                return Err(GridError::NonFinite { what: what.into() });
+            }
+        }
+        self.start = start;
+        self.goal = goal;
+        Ok(())
+    }
+
+    /// The cell holding the start, if the start is given and on the grid.
+    pub fn start_cell(&self) -> Option<Cell> {
+        self.start.and_then(|p| self.geometry().world_to_cell(p))
+    }
+
+    /// The cell holding the goal, if the goal is given and on the grid.
+    pub fn goal_cell(&self) -> Option<Cell> {
+        self.goal.and_then(|p| self.geometry().world_to_cell(p))
+    }
+
+    /// Parameters for every planner named in the map file.
+    pub fn planners(&self) -> &PlannerParams {
+        &self.planners
+    }
+
+    /// Parameters given for `planner`, if any.
+    pub fn planner_params(&self, planner: &str) -> Option<&BTreeMap<String, String>> {
+        self.planners.get(planner)
+    }
+
+    /// Replaces the planner parameter table.
+    pub fn set_planners(&mut self, planners: PlannerParams) {
+        self.planners = planners;
+    }
+
+    /// An exact checker over the true shapes inflated by [`Map::inflation_radius`] inside
+    /// the grid's bounds; `None` for a raster map (use the grid itself, which implements
+    /// [`crate::CollisionChecker`] exactly over its cells).
+    pub fn shape_checker(&self) -> Option<ShapeChecker> {
+        if self.raster {
+            return None;
+        }
+        // Cannot fail: shapes and radius were validated when the map was built.
+        ShapeChecker::new(
+            &self.obstacles,
+            self.inflation_radius(),
+            self.geometry().bounds(),
+        )
+        .ok()
+    }
+}
+
+fn toml_value_from_text(text: &str) -> toml::Value {
+    // Values were rendered from TOML; parse them back, falling back to a string.
+    let doc = format!("v = {text}");
+    match doc.parse::<toml::Table>() {
+        Ok(mut t) => t
+            .remove("v")
+            .unwrap_or_else(|| toml::Value::String(text.into())),
+        Err(_) => toml::Value::String(text.into()),
+    }
+}
+
+fn value_to_text(v: &toml::Value) -> String {
+    match v {
+        toml::Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
+/// The TOML form, as written.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMap {
+    name: Option<String>,
+    #[serde(default)]
+    description: Option<String>,
+    resolution: Option<toml::Spanned<Real>>,
+    origin: Option<toml::Spanned<[Real; 2]>>,
+    width: Option<toml::Spanned<u32>>,
+    height: Option<toml::Spanned<u32>>,
+    size: Option<toml::Spanned<[Real; 2]>>,
+    max_cells: Option<u64>,
+    buffer: Option<toml::Spanned<Real>>,
+    vehicle_radius: Option<toml::Spanned<Real>>,
+    start: Option<toml::Spanned<[Real; 2]>>,
+    goal: Option<toml::Spanned<[Real; 2]>>,
+    #[serde(default)]
+    obstacles: Vec<toml::Spanned<toml::Table>>,
+    #[serde(default)]
+    planners: BTreeMap<String, toml::Table>,
+}
+
+#[derive(Serialize)]
+struct RawMapOut {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    name: Option<String>,
+    resolution: Real,
+    origin: [Real; 2],
+    width: u32,
+    height: u32,
+    buffer: Real,
+    vehicle_radius: Real,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    start: Option<[Real; 2]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    goal: Option<[Real; 2]>,
+    obstacles: Vec<Obstacle>,
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    planners: BTreeMap<String, toml::Table>,
+}
+
+/// The obstacle kinds a map file may name.
+pub const OBSTACLE_KINDS: [&str; 5] = [
+    "rectangle",
+    "rotated-rectangle",
+    "circle",
+    "convex-polygon",
+    "polygon",
+];
+
+struct Locator<'a> {
+    text: &'a str,
+    source_name: &'a str,
+}
+
+impl Locator<'_> {
+    /// 1-based line and column (in characters) of byte `offset`.
+    fn line_column(&self, offset: usize) -> (usize, usize) {
+        let offset = offset.min(self.text.len());
+        let before = &self.text[..offset];
+        let line = before.matches('\n').count() + 1;
+        let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+        (line, before[line_start..].chars().count() + 1)
+    }
+
+    fn toml_error(&self, e: &toml::de::Error) -> GridError {
+        let (line, column) = e.span().map_or((1, 1), |s| self.line_column(s.start));
+        GridError::Toml {
+            source_name: self.source_name.to_string(),
+            line,
+            column,
+            message: e.message().trim_end().to_string(),
+        }
+    }
+
+    fn field_error(&self, offset: usize, field: &'static str, reason: String) -> GridError {
+        let (line, column) = self.line_column(offset);
+        GridError::InvalidMapField {
+            source_name: self.source_name.to_string(),
+            line,
+            column,
+            field,
+            reason,
+        }
+    }
+
+    fn build(&self, raw: RawMap) -> Result<Map, GridError> {
+        let _ = raw.description;
+        let resolution = raw.resolution.as_ref().map_or(1.0, |s| *s.get_ref());
+        if let Some(s) = &raw.resolution
+            && !(resolution.is_finite() && resolution > 0.0)
+        {
+            return Err(self.field_error(
+                s.span().start,
+                "resolution",
+                format!("must be a positive number of metres, got {resolution}"),
+            ));
+        }
+        let origin = raw.origin.as_ref().map_or([0.0, 0.0], |s| *s.get_ref());
+        if let Some(s) = &raw.origin
+            && !origin.iter().all(|v| v.is_finite())
+        {
+            return Err(self.field_error(s.span().start, "origin", "must be finite".into()));
+        }
+        let (width, height) = match (&raw.width, &raw.height, &raw.size) {
+            (Some(w), Some(h), None) => (*w.get_ref(), *h.get_ref()),
+            (None, None, Some(size)) => {
+                let cells = |m: Real| -> Option<u32> {
+                    let c = m / resolution;
+                    let n = c.round();
+                    (m.is_finite()
+                        && n >= 1.0
+                        && (c - n).abs() <= 1e-9 * n.max(1.0)
+                        && n <= u32::MAX as Real)
+                        .then_some(n as u32)
+                };
+                let [sw, sh] = *size.get_ref();
+                match (cells(sw), cells(sh)) {
+                    (Some(w), Some(h)) => (w, h),
+                    _ => {
+                        return Err(self.field_error(
+                            size.span().start,
+                            "size",
+                            format!(
+                                "[{sw}, {sh}] m must be positive whole multiples of the resolution {resolution} m"
+                            ),
+                        ));
+                    }
+                }
+            }
+            (_, _, Some(size)) => {
+                return Err(self.field_error(
+                    size.span().start,
+                    "size",
+                    "give either size (metres) or width and height (cells), not both".into(),
+                ));
+            }
+            (w, h, None) => {
+                let at = w.as_ref().or(h.as_ref()).map_or(0, |s| s.span().start);
+                return Err(self.field_error(
+                    at,
+                    "width",
+                    "the map needs width and height (cells) or size (metres)".into(),
+                ));
+            }
+        };
+        let geometry = GridGeometry::with_max_cells(
+            Point::new(origin[0], origin[1]),
+            resolution,
+            width,
+            height,
+            raw.max_cells.unwrap_or(crate::DEFAULT_MAX_CELLS),
+        )?;
+        let radius =
+            |s: &Option<toml::Spanned<Real>>, field: &'static str| -> Result<Real, GridError> {
+                match s {
+                    None => Ok(0.0),
+                    Some(s) => {
+                        let v = *s.get_ref();
+                        if v.is_finite() && v >= 0.0 {
+                            Ok(v)
+                        } else {
+                            Err(self.field_error(
+                                s.span().start,
+                                field,
+                                format!("must be a finite number of metres >= 0, got {v}"),
+                            ))
+                        }
+                    }
+                }
+            };
+        let buffer = radius(&raw.buffer, "buffer")?;
+        let vehicle_radius = radius(&raw.vehicle_radius, "vehicle_radius")?;
+        let (lo, hi) = geometry.bounds();
+        let point = |s: &Option<toml::Spanned<[Real; 2]>>,
+                     field: &'static str|
+         -> Result<Option<Point>, GridError> {
+            let Some(s) = s else { return Ok(None) };
+            let [x, y] = *s.get_ref();
+            if !(x.is_finite() && y.is_finite()) {
+                return Err(self.field_error(s.span().start, field, "must be finite".into()));
+            }
+            if !(x > lo.x && x < hi.x && y > lo.y && y < hi.y) {
+                return Err(self.field_error(
+                    s.span().start,
+                    field,
+                    format!(
+                        "[{x}, {y}] lies outside the map ({}, {}) to ({}, {})",
+                        lo.x, lo.y, hi.x, hi.y
+                    ),
+                ));
+            }
+            Ok(Some(Point::new(x, y)))
+        };
+        let start = point(&raw.start, "start")?;
+        let goal = point(&raw.goal, "goal")?;
+        let mut obstacles = Vec::with_capacity(raw.obstacles.len());
+        for (index, spanned) in raw.obstacles.into_iter().enumerate() {
+            let at = spanned.span().start;
+            let table = spanned.into_inner();
+            let kind = match table.get("kind") {
+                Some(toml::Value::String(k)) => k.clone(),
+                Some(other) => {
+                    let (line, column) = self.line_column(at);
+                    return Err(GridError::UnknownShapeKind {
+                        source_name: self.source_name.to_string(),
+                        line,
+                        column,
+                        kind: other.to_string(),
+                    });
+                }
+                None => {
+                    return Err(self.field_error(
+                        at,
+                        "kind",
+                        format!(
+                            "obstacle {index} has no kind; expected one of {}",
+                            OBSTACLE_KINDS.join(", ")
+                        ),
+                    ));
+                }
+            };
+            if !OBSTACLE_KINDS.contains(&kind.as_str()) {
+                let (line, column) = self.line_column(at);
+                return Err(GridError::UnknownShapeKind {
+                    source_name: self.source_name.to_string(),
+                    line,
+                    column,
+                    kind,
+                });
+            }
+            let obstacle: Obstacle =
+                toml::Value::Table(table)
+                    .try_into()
+                    .map_err(|e: toml::de::Error| {
+                        let (line, column) = self.line_column(at);
+                        GridError::Toml {
+                            source_name: self.source_name.to_string(),
+                            line,
+                            column,
+                            message: format!(
+                                "obstacle {index} ({kind}): {}",
+                                e.message().trim_end()
+                            ),
+                        }
+                    })?;
+            obstacle.validate().map_err(|source| {
+                let (line, column) = self.line_column(at);
+                GridError::InvalidObstacle {
+                    source_name: self.source_name.to_string(),
+                    line,
+                    column,
+                    index,
+                    source: Box::new(source),
+                }
+            })?;
+            obstacles.push(obstacle);
+        }
+        let mut map = Map::new(geometry, obstacles, buffer, vehicle_radius)?;
+        map.name = raw.name;
+        map.start = start;
+        map.goal = goal;
+        map.planners = raw
+            .planners
+            .into_iter()
+            .map(|(k, t)| {
+                (
+                    k,
+                    t.iter()
+                        .map(|(pk, pv)| (pk.clone(), value_to_text(pv)))
+                        .collect(),
+                )
+            })
+            .collect();
+        Ok(map)
+    }
+}

@@ -1,0 +1,177 @@
+//! Rasterising obstacles into cells, with true Minkowski inflation.
+//!
+//! **Rule.** With inflation radius `R` (buffer plus vehicle radius), a cell is blocked when
+//! the Euclidean distance from its *centre* to the obstacle is at most `R` (a closed test:
+//! a centre exactly `R` away is blocked). The blocked cells are thus the cells whose centres
+//! lie in the Minkowski sum of the shape and a closed disc of radius `R`: rectangles grow
+//! rounded corners, not square ones. This is not a square dilation of the rasterised shape:
+//! the corner cell diagonally `(2, 2)` cells from a rectangle's corner is free under a 2 m
+//! inflation on 1 m cells (it is `2 sqrt 2` m away).
+//!
+//! Each shape is rasterised over the cells of its inflated bounding box only, so the cost is
+//! proportional to the inflated area, not to the grid.
+
+use crate::checker::check_radius;
+use crate::shape::Solid;
+use crate::{Cell, CellState, GridError, GridGeometry, Obstacle, OccupancyGrid, Point, Real};
+
+/// Column and row ranges (inclusive, clamped to the grid) of the cells whose centres could
+/// lie in the box `[lo, hi]`; one extra cell each side absorbs rounding, the exact test
+/// decides.
+pub(crate) fn centre_range(
+    g: &GridGeometry,
+    lo: Point,
+    hi: Point,
+) -> Option<((i64, i64), (i64, i64))> {
+    let o = g.origin();
+    let r = g.resolution();
+    let to = |v: Real, o: Real| (v - o) / r - 0.5;
+    let x0 = (to(lo.x, o.x).ceil() - 1.0).max(0.0);
+    let y0 = (to(lo.y, o.y).ceil() - 1.0).max(0.0);
+    let x1 = (to(hi.x, o.x).floor() + 1.0).min(g.width() as Real - 1.0);
+    let y1 = (to(hi.y, o.y).floor() + 1.0).min(g.height() as Real - 1.0);
+    (x0 <= x1 && y0 <= y1).then_some(((x0 as i64, x1 as i64), (y0 as i64, y1 as i64)))
+}
+
+pub(crate) fn for_each_inflated_cell(
+    g: &GridGeometry,
+    solid: &Solid,
+    inflation: Real,
+    mut f: impl FnMut(usize),
+) {
+    let (lo, hi) = solid.aabb();
+    let grow = crate::Vector::new(inflation, inflation);
+    let Some(((x0, x1), (y0, y1))) = centre_range(g, lo - grow, hi + grow) else {
+        return;
+    };
+    let w = g.width() as usize;
+    for y in y0..=y1 {
+        for x in x0..=x1 {
+            let c = g.cell_center(Cell::new(x as i32, y as i32));
+            if solid.point_within(c, inflation) {
+                f(y as usize * w + x as usize);
+            }
+        }
+    }
+}
+
+/// The cells of `geometry` blocked by `obstacle` inflated by `inflation` metres (see the
+/// [module rule](crate::raster)), in row-major order.
+///
+/// ```
+/// use grid::{Cell, GridGeometry, Obstacle, Point, raster};
+/// let g = GridGeometry::new(Point::new(-0.5, -0.5), 1.0, 10, 10)?;
+/// let square = Obstacle::Rectangle { min: [4.0, 4.0], max: [5.0, 5.0] };
+/// let cells = raster::inflated_cells(&g, &square, 1.0)?;
+/// // Distance <= 1 m from the unit square: a 4 x 4 block less its four corners.
+/// assert_eq!(cells.len(), 12);
+/// assert!(!cells.contains(&Cell::new(3, 3)));
+/// assert!(cells.contains(&Cell::new(3, 4)));
+/// # Ok::<(), grid::GridError>(())
+/// ```
+///
+/// # Errors
+/// Shape validation errors and [`GridError::InvalidInflation`].
+pub fn inflated_cells(
+    geometry: &GridGeometry,
+    obstacle: &Obstacle,
+    inflation: Real,
+) -> Result<Vec<Cell>, GridError> {
+    check_radius("inflation radius", inflation)?;
+    let solid = Solid::from_obstacle(obstacle)?;
+    let mut out = Vec::new();
+    for_each_inflated_cell(geometry, &solid, inflation, |i| out.push(geometry.cell(i)));
+    Ok(out)
+}
+
+impl OccupancyGrid {
+    /// Marks [`CellState::Occupied`] every cell whose centre is within `inflation` metres
+    /// (closed) of one of `obstacles`: a true Minkowski inflation, see [`crate::raster`].
+    /// Returns the number of cells that changed state.
+    ///
+    /// # Errors
+    /// Shape validation errors ([`GridError::NonFinite`], [`GridError::InvalidShape`]) and
+    /// [`GridError::InvalidInflation`]; the grid is unchanged on error.
+    pub fn rasterise(
+        &mut self,
+        obstacles: &[Obstacle],
+        inflation: Real,
+    ) -> Result<usize, GridError> {
+        check_radius("inflation radius", inflation)?;
+        let solids = obstacles
+            .iter()
+            .map(Solid::from_obstacle)
+            .collect::<Result<Vec<_>, _>>()?;
+        let g = *self.geometry();
+        let states = self.states_mut();
+        let mut changed = 0;
+        for s in &solids {
+            for_each_inflated_cell(&g, s, inflation, |i| {
+                if states[i] != CellState::Occupied {
+                    states[i] = CellState::Occupied;
+                    changed += 1;
+                }
+            });
+        }
+        Ok(changed)
+    }
+
+    /// A copy with every free cell whose centre lies within `radius` metres (closed) of an
+    /// occupied cell's square turned occupied: the Minkowski inflation of the occupied
+    /// region, as [`OccupancyGrid::rasterise`] does for shapes. Unknown cells stay unknown
+    /// and do not inflate. Only occupied cells on the region's boundary (with a non-occupied
+    /// 4-neighbour) are stamped, which is enough: a free centre's nearest occupied point
+    /// lies on such a cell.
+    ///
+    /// # Errors
+    /// [`GridError::InvalidInflation`] for a negative or non-finite radius.
+    pub fn inflated(&self, radius: Real) -> Result<OccupancyGrid, GridError> {
+        check_radius("inflation radius", radius)?;
+        let mut out = self.clone();
+        if radius == 0.0 {
+            return Ok(out);
+        }
+        let g = *self.geometry();
+        let res = g.resolution();
+        // Offsets whose centre is within `radius` of the unit cell square around (0, 0).
+        let reach = (radius / res).ceil() as i32 + 1;
+        let mut stencil = Vec::new();
+        for dy in -reach..=reach {
+            for dx in -reach..=reach {
+                let ex = ((dx.abs() as Real - 0.5) * res).max(0.0);
+                let ey = ((dy.abs() as Real - 0.5) * res).max(0.0);
+                if (dx, dy) != (0, 0) && ex * ex + ey * ey <= radius * radius {
+                    stencil.push((dx, dy));
+                }
+            }
+        }
+        let (w, h) = (g.width() as i32, g.height() as i32);
+        let src = self.states();
+        let occupied = |x: i32, y: i32| {
+            x >= 0 && y >= 0 && x < w && y < h && src[(y * w + x) as usize] == CellState::Occupied
+        };
+        let dst = out.states_mut();
+        for y in 0..h {
+            for x in 0..w {
+                if !occupied(x, y)
+                    || (occupied(x - 1, y)
+                        && occupied(x + 1, y)
+                        && occupied(x, y - 1)
+                        && occupied(x, y + 1))
+                {
+                    continue;
+                }
+                for &(dx, dy) in &stencil {
+                    let (nx, ny) = (x + dx, y + dy);
+                    if nx >= 0 && ny >= 0 && nx < w && ny < h {
+                        let i = (ny * w + nx) as usize;
+                        if dst[i] == CellState::Free {
+                            dst[i] = CellState::Occupied;
+                        }
+                    }
+                }
+            }
+        }
+        Ok(out)
+    }
+}
