@@ -44,6 +44,7 @@
 #![deny(missing_docs)]
 
 mod checker;
+mod distance;
 mod error;
 mod frame;
 pub mod los;
@@ -56,6 +57,7 @@ pub mod raster;
 mod shape;
 
 pub use checker::{CollisionChecker, ShapeChecker};
+pub use distance::{DistanceField, DistanceParams};
 pub use error::GridError;
 pub use frame::{
     Cell, DEFAULT_MAX_CELLS, GridGeometry, compass_deg_to_yaw, wrap_angle, yaw_to_compass_deg,

@@ -2,6 +2,7 @@
 
 mod checker;
 mod common;
+mod distance;
 mod los;
 mod map;
 mod movingai;
