@@ -185,4 +185,49 @@ pub enum GridError {
         /// The file.
         path: PathBuf,
     },
+    /// A ROS `map.yaml` that is not valid YAML, lacks a required key (image, resolution,
+    /// origin, occupied_thresh, free_thresh), has an unknown key, or a value of the wrong
+    /// type. Line and column are 0 when the parser could not tell.
+    #[error("{source_name}:{line}:{column}: {message}")]
+    RosYaml {
+        /// The yaml file.
+        source_name: String,
+        /// 1-based line, 0 if unknown.
+        line: usize,
+        /// 1-based column, 0 if unknown.
+        column: usize,
+        /// The parser's explanation.
+        message: String,
+    },
+    /// A ROS `map.yaml` value out of range: resolution <= 0, a malformed or rotated origin,
+    /// thresholds not `0 <= free < occupied <= 1`, negate other than 0 or 1.
+    #[error("{source_name}: {field} {reason}")]
+    RosField {
+        /// The yaml file.
+        source_name: String,
+        /// The key.
+        field: &'static str,
+        /// What is wrong.
+        reason: String,
+    },
+    /// The image a `map.yaml` names cannot be read. Relative image paths are taken from the
+    /// yaml's folder.
+    #[error("{yaml:?} names image {image:?}, which cannot be read")]
+    RosImageMissing {
+        /// The yaml file.
+        yaml: PathBuf,
+        /// The image path as resolved.
+        image: PathBuf,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A map image that is not a readable PNG or PNM (PGM/PPM) file.
+    #[error("cannot decode map image {image:?}: {message}")]
+    RosImageDecode {
+        /// The image file.
+        image: PathBuf,
+        /// The decoder's explanation.
+        message: String,
+    },
 }

@@ -54,6 +54,7 @@ mod obstacle;
 mod occupancy;
 mod predicates;
 pub mod raster;
+pub mod ros;
 mod shape;
 
 pub use checker::{CollisionChecker, ShapeChecker};

@@ -11,6 +11,7 @@
 //! height = 100                    # cells
 //! buffer = 2.0                    # safety zone around every obstacle, m (default 0)
 //! vehicle_radius = 0.0            # footprint radius, m (default 0: a point vehicle)
+//! max_cells = 268435456           # optional bound on width * height (default 2^28)
 //! start = [0.0, 0.0]              # optional, m
 //! goal = [49.0, 99.0]             # optional, m
 //!
@@ -198,8 +199,8 @@ impl Map {
         loc.build(raw)
     }
 
-    /// Reads a map: TOML (`.toml`) or Moving AI (`.map`, 1 m cells with origin (0, 0)), chosen
-    /// by extension.
+    /// Reads a map: TOML (`.toml`), Moving AI (`.map`, 1 m cells with origin (0, 0)) or a ROS
+    /// `map.yaml` (`.yaml` / `.yml`), chosen by extension.
     ///
     /// # Errors
     /// [`GridError::Io`], [`GridError::UnknownMapFormat`] for another extension, and the
@@ -216,6 +217,7 @@ impl Map {
                 Self::from_toml_str(&text, &path.display().to_string())
             }
             Some("map") => Self::from_raster(crate::movingai::load_map(path)?, 0.0, 0.0),
+            Some("yaml" | "yml") => Self::from_raster(crate::ros::load(path)?, 0.0, 0.0),
             _ => Err(GridError::UnknownMapFormat {
                 path: path.to_path_buf(),
             }),

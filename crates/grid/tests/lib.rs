@@ -6,3 +6,4 @@ mod distance;
 mod los;
 mod map;
 mod movingai;
+mod ros;
