@@ -1,5 +1,66 @@
 //! PERFORM: the Performance Evaluation and Review Framework of Robotic Missions.
 //!
-//! This crate will hold the mission model (missions, tasks, events, behaviours, scenarios),
-//! metric extraction from trajectory logs, the scoring tree of IT2 fuzzy systems, and runs.
+//! This crate turns a test description into scores. Its principal types:
+//!
+//! - [`Mission`], [`Task`], [`Transition`] - the mission model of the dissertation's section
+//!   4.5.1: tasks ordered by a directed graph whose edges are events (eq 4.5), with the set
+//!   view of eq 4.4 and set operations to compare missions ([`mission::diff`]).
+//! - [`Param`] and [`ParamSampler`] - scenario parameters, each a value or a range, sampled
+//!   with a seed.
+//! - [`Track`] - a trajectory from a simulation, a vehicle-sim CSV log or a MOOS-IvP `.alog`
+//!   ([`alog::Alog`]), from which [`metrics`] extracts the performance parameters.
+//! - [`Score`] and [`ScoreNode`] - scores with their `[lower, upper]` interval, rolled up a tree
+//!   of weighted means (eqs 6.9-6.10, 8.9-8.12) by [`ScoreNode::roll_up`].
+//!
+//! # Example
+//!
+//! The dissertation's Case Study VI roll-up (eqs 8.10-8.12), with its task scores and its
+//! rounded weights applied as given:
+//!
+//! ```
+//! use perform::{Score, ScoreNode, WeightPolicy};
+//! let leaves = |scores: &[f64], w: f64| -> Vec<ScoreNode> {
+//!     scores.iter().enumerate()
+//!         .map(|(i, &s)| ScoreNode::leaf(format!("task-{}", i + 1), w, Score::exact(s).unwrap()))
+//!         .collect()
+//! };
+//! let mission = ScoreNode::group("case-study-6", 1.0, vec![
+//!     ScoreNode::group("asv", 0.5, leaves(&[8.5, 7.5, 10.0, 8.5, 7.0, 8.5], 0.167)),
+//!     ScoreNode::group("auv", 0.5, leaves(&[8.2, 6.3, 8.2, 7.6], 0.25)),
+//! ]);
+//! let r = mission.roll_up(WeightPolicy::AsGiven)?;
+//! let asv = r.root.find(&["asv"]).unwrap().score.crisp;
+//! assert!((asv - 8.35).abs() < 1e-9);
+//! assert!((r.root.score.crisp - 7.9625).abs() < 1e-9); // the text prints 7.96
+//! // 6 x 0.167 = 1.002: the roll-up says so.
+//! assert_eq!(r.warnings.len(), 1);
+//! # Ok::<(), perform::PerformError>(())
+//! ```
+//!
+//! # Features
+//!
+//! - Mission graphs with events as transitions, paths through them, redundancy detection.
+//! - Scenario parameters with ranges, reproducible from a seed.
+//! - MOOS-IvP `.alog` reading that copes with real logs (out-of-order and doubled lines).
+//! - Metrics: total distance and its combined uncertainty, exact CPA against parry shapes,
+//!   path percent error, cross-track error, average speed, survey completion, battery
+//!   remaining, station keeping, docking time, detection rank/location/time.
+//! - Weighted-mean roll-up carrying the uncertainty interval, with weight warnings as data.
 #![deny(missing_docs)]
+
+pub mod alog;
+mod error;
+pub mod metrics;
+pub mod mission;
+mod param;
+mod score;
+mod track;
+
+pub use error::PerformError;
+pub use mission::{Mission, MissionNode, Task, TaskKind, TaskSignature, Transition};
+pub use param::{Param, ParamSampler, derive_seed};
+pub use score::{
+    RollUp, RollUpWarning, RolledNode, SCORE_MAX, SCORE_MIN, Score, ScoreNode, ScoreNodeKind,
+    WEIGHT_SUM_TOLERANCE, WeightPolicy,
+};
+pub use track::{Track, TrackSample};

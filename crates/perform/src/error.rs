@@ -1,0 +1,173 @@
+//! The perform crate's error type.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong describing, running or scoring a mission.
+///
+/// Each variant names the offending value; messages are lowercase and say what to change.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum PerformError {
+    /// A score with a NaN or infinite value, or not ordered `lower <= crisp <= upper`.
+    /// Prior scores come from the scenario: fix the numbers there.
+    #[error("invalid score {{lower: {lower}, upper: {upper}, crisp: {crisp}}}: {reason}")]
+    InvalidScore {
+        /// Lower end.
+        lower: f64,
+        /// Upper end.
+        upper: f64,
+        /// Crisp value.
+        crisp: f64,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A weight that is negative, NaN or infinite. Weights express relative importance and
+    /// must be finite and `>= 0`.
+    #[error("weight of {node:?} must be a finite number >= 0, got {weight}")]
+    InvalidWeight {
+        /// Path of the node from the root, joined with `/`.
+        node: String,
+        /// The rejected weight.
+        weight: f64,
+    },
+    /// A scoring group with nothing to average: no children, or all weights zero.
+    #[error("group {group:?} cannot be scored: {reason}")]
+    EmptyGroup {
+        /// Path of the group from the root.
+        group: String,
+        /// Why.
+        reason: String,
+    },
+    /// Two items of one kind share a name. Names identify tasks, events and groups in
+    /// transitions, tables and reports, so they must be unique.
+    #[error("duplicate {what} name {name:?}")]
+    DuplicateName {
+        /// What kind of item ("task", "event", ...).
+        what: &'static str,
+        /// The repeated name.
+        name: String,
+    },
+    /// A name that refers to nothing: a transition to an unknown task, a task in an unknown
+    /// group, an unknown metric. The message lists the names that exist.
+    #[error("unknown {what} {name:?}{}", known_list(.known))]
+    UnknownName {
+        /// What kind of item was looked up.
+        what: &'static str,
+        /// The name that was not found.
+        name: String,
+        /// The names that do exist.
+        known: Vec<String>,
+    },
+    /// The mission graph is not usable: a task cannot be reached from the start, or the
+    /// mission has no tasks.
+    #[error("mission {mission:?}: {reason}")]
+    InvalidMission {
+        /// Mission name.
+        mission: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A scenario parameter range with `min > max` or a non-finite bound.
+    #[error("parameter {name:?}: range [{min}, {max}] must be finite with min <= max")]
+    InvalidRange {
+        /// Parameter name.
+        name: String,
+        /// Lower bound.
+        min: f64,
+        /// Upper bound.
+        max: f64,
+    },
+    /// A value outside what a parameter or metric accepts (a negative tolerance, say).
+    #[error("{name} = {value}: {reason}")]
+    InvalidValue {
+        /// What holds the value.
+        name: String,
+        /// The rejected value, as text.
+        value: String,
+        /// What is allowed.
+        reason: String,
+    },
+    /// A trajectory that cannot be used: empty, a NaN position, time running backwards.
+    #[error("trajectory sample {index}: {reason}")]
+    InvalidTrack {
+        /// 0-based sample index.
+        index: usize,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A metric could not be computed from this run, e.g. station keeping when the vehicle
+    /// never entered the zone, or battery remaining from a log without a battery column.
+    #[error("metric {metric:?} cannot be computed: {reason}")]
+    MetricUnavailable {
+        /// The metric's name.
+        metric: String,
+        /// Why.
+        reason: String,
+    },
+    /// A malformed MOOS `.alog` line, or a log without the variables needed.
+    #[error("{source_name}, line {line}: {reason}")]
+    Alog {
+        /// The file (or `<string>`).
+        source_name: String,
+        /// 1-based line number (0 when the problem is with the log as a whole).
+        line: usize,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A malformed trajectory CSV: a missing column, a value that is not a number.
+    #[error("{source_name}, line {line}: {reason}")]
+    Csv {
+        /// The file (or `<string>`).
+        source_name: String,
+        /// 1-based line number (0 for the file as a whole).
+        line: usize,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A scenario file with a syntax error, a wrong type, an unknown key, or a value that
+    /// fails validation. `line` and `column` are 1-based; 0 when the location is unknown.
+    #[error("{}: {message}", location(.path, *.line, *.column))]
+    Scenario {
+        /// The scenario file.
+        path: PathBuf,
+        /// 1-based line (0 if unknown).
+        line: usize,
+        /// 1-based column (0 if unknown).
+        column: usize,
+        /// What is wrong, and what was expected.
+        message: String,
+    },
+    /// A fuzzy system could not be loaded or evaluated.
+    #[error("fuzzy system {system:?}: {reason}")]
+    Fuzzy {
+        /// The system's name or file.
+        system: String,
+        /// What went wrong.
+        reason: String,
+    },
+    /// A file could not be read or written. Check the path and its permissions.
+    #[error("cannot access {path:?}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+fn known_list(known: &[String]) -> String {
+    if known.is_empty() {
+        String::new()
+    } else {
+        format!("; known: {}", known.join(", "))
+    }
+}
+
+fn location(path: &std::path::Path, line: usize, column: usize) -> String {
+    match (line, column) {
+        (0, _) => path.display().to_string(),
+        (l, 0) => format!("{}:{l}", path.display()),
+        (l, c) => format!("{}:{l}:{c}", path.display()),
+    }
+}

@@ -1,0 +1,14 @@
+//! Integration tests of the perform crate, one module per topic.
+
+mod alog;
+mod metrics;
+mod mission;
+mod param;
+mod score;
+
+/// Path of a file under the repository's `fixtures/`.
+pub fn fixture(rel: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures")
+        .join(rel)
+}
