@@ -93,31 +93,35 @@ impl DistanceField {
         let (w, h) = (geometry.width() as usize, geometry.height() as usize);
         const INF: Real = Real::INFINITY;
         // Pass 1, columns: squared distance (cells) to the nearest obstacle in the same column,
-        // and its row.
+        // and its row. Swept row by row over all columns at once so memory is read in order.
         let mut g = vec![INF; w * h];
         let mut row_of = vec![0i32; w * h];
-        for x in 0..w {
-            let mut last: Option<usize> = None;
-            for y in 0..h {
-                if obstacle[y * w + x] {
-                    last = Some(y);
+        let mut last = vec![-1i64; w];
+        for y in 0..h {
+            let row = y * w;
+            for x in 0..w {
+                if obstacle[row + x] {
+                    last[x] = y as i64;
                 }
-                if let Some(l) = last {
-                    let d = (y - l) as Real;
-                    g[y * w + x] = d * d;
-                    row_of[y * w + x] = l as i32;
+                if last[x] >= 0 {
+                    let d = (y as i64 - last[x]) as Real;
+                    g[row + x] = d * d;
+                    row_of[row + x] = last[x] as i32;
                 }
             }
-            let mut last: Option<usize> = None;
-            for y in (0..h).rev() {
-                if obstacle[y * w + x] {
-                    last = Some(y);
+        }
+        last.fill(-1);
+        for y in (0..h).rev() {
+            let row = y * w;
+            for x in 0..w {
+                if obstacle[row + x] {
+                    last[x] = y as i64;
                 }
-                if let Some(l) = last {
-                    let d = (l - y) as Real;
-                    if d * d < g[y * w + x] {
-                        g[y * w + x] = d * d;
-                        row_of[y * w + x] = l as i32;
+                if last[x] >= 0 {
+                    let d = (last[x] - y as i64) as Real;
+                    if d * d < g[row + x] {
+                        g[row + x] = d * d;
+                        row_of[row + x] = last[x] as i32;
                     }
                 }
             }

@@ -47,6 +47,7 @@ mod checker;
 mod distance;
 mod error;
 mod frame;
+pub mod layers;
 pub mod los;
 pub mod map;
 pub mod movingai;
@@ -63,6 +64,7 @@ pub use error::GridError;
 pub use frame::{
     Cell, DEFAULT_MAX_CELLS, GridGeometry, compass_deg_to_yaw, wrap_angle, yaw_to_compass_deg,
 };
+pub use layers::{ChangeSet, LayeredGrid};
 pub use map::{Map, PlannerParams};
 pub use obstacle::Obstacle;
 pub use occupancy::{CellState, OccupancyGrid};

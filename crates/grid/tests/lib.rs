@@ -3,6 +3,7 @@
 mod checker;
 mod common;
 mod distance;
+mod layers;
 mod los;
 mod map;
 mod movingai;
