@@ -55,6 +55,31 @@ pub enum PlanError {
         /// Centre of the oscillation.
         point: Point,
     },
+    /// The start or goal lies outside the grid. Give a point inside the map bounds.
+    #[error("{what} ({x:.3}, {y:.3}) is outside the map [{min_x:.3}, {max_x:.3}] x [{min_y:.3}, {max_y:.3}]", x = point.x, y = point.y, min_x = min.x, min_y = min.y, max_x = max.x, max_y = max.y)]
+    OutsideMap {
+        /// `"start"` or `"goal"`.
+        what: &'static str,
+        /// The rejected point.
+        point: Point,
+        /// South-west corner of the map.
+        min: Point,
+        /// North-east corner of the map.
+        max: Point,
+    },
+    /// The grid has more cells than a planner's 32-bit node indices can address. Coarsen
+    /// the resolution or plan on a sub-map.
+    #[error(
+        "grid of {width} x {height} cells is too large for graph search (at most {max} cells including a one-cell border)"
+    )]
+    GridTooLarge {
+        /// Grid columns.
+        width: u32,
+        /// Grid rows.
+        height: u32,
+        /// The limit.
+        max: u64,
+    },
     /// A planner parameter is out of its range.
     #[error("parameter {name} = {value} is invalid: {reason}")]
     InvalidParameter {

@@ -10,7 +10,10 @@
 #![deny(missing_docs)]
 
 mod error;
+pub mod graph;
+pub mod path;
 mod problem;
+pub mod registry;
 
 pub use error::PlanError;
 pub use problem::{Plan, PlanStats, Planner, Problem, path_length};

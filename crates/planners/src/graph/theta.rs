@@ -1,0 +1,274 @@
+//! Any-angle search: Theta* (Nash, Daniel, Koenig and Felner 2007) and Lazy Theta* (Nash,
+//! Koenig and Tovey 2010), with exact grid line of sight between cell centres.
+
+use super::astar::check_non_negative;
+use super::query::{
+    CellPath, Found, GridSearch, Output, budget_error, endpoints, finish, plan_world, reconstruct,
+};
+use super::space::{
+    CornerRule, DIAGONAL_UNIT, NONE, Node, SearchContext, SearchGrid, UNIT, UNIT_F,
+};
+use crate::{Plan, PlanError, Planner, Problem};
+use grid::{Cell, Real};
+use serde::{Deserialize, Serialize};
+
+/// Parameters of [`ThetaStar`] and [`LazyThetaStar`]. The search is 8-connected; the cost
+/// layer is ignored (lengths only).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ThetaStarParams {
+    /// Whether moves and lines of sight may clip the corner of one blocked cell (never pass
+    /// between two). Default false ([`CornerRule::Strict`]).
+    pub corner_cutting: bool,
+    /// Multiplier on the Euclidean heuristic. Default 1.
+    pub heuristic_weight: Real,
+    /// Whether unknown cells are traversable. Default false.
+    pub unknown_is_free: bool,
+    /// Give up after this many expansions; 0 (the default) means no limit.
+    pub max_expansions: u64,
+    /// Shortcut the path by line of sight after the search. Default false.
+    pub smooth: bool,
+    /// Record the explored edges (parent to node) in [`Plan::explored`]. Default false.
+    pub record_explored: bool,
+}
+
+impl Default for ThetaStarParams {
+    fn default() -> Self {
+        Self {
+            corner_cutting: false,
+            heuristic_weight: 1.0,
+            unknown_is_free: false,
+            max_expansions: 0,
+            smooth: false,
+            record_explored: false,
+        }
+    }
+}
+
+impl ThetaStarParams {
+    /// Checks every field's range.
+    ///
+    /// # Errors
+    /// [`PlanError::InvalidParameter`] naming the first bad field.
+    pub fn validate(&self) -> Result<(), PlanError> {
+        check_non_negative("heuristic_weight", self.heuristic_weight)
+    }
+
+    fn output(&self) -> Output {
+        Output {
+            unknown_is_free: self.unknown_is_free,
+            every_cell: false,
+            smooth: self.smooth,
+            rule: CornerRule::from_corner_cutting(self.corner_cutting),
+        }
+    }
+}
+
+/// Theta* (Nash, Daniel, Koenig and Felner 2007): A* on the 8-connected grid where a node's
+/// parent may be any earlier node in line of sight, so paths are not confined to 45-degree
+/// headings. Each generated node tests line of sight to its would-be grandparent.
+///
+/// Not guaranteed to find the shortest any-angle path, but its paths are free under the
+/// corner rule and in practice never longer than the 8-connected optimum.
+///
+/// ```
+/// use grid::{OccupancyGrid, Point};
+/// use planners::{Planner, Problem, graph::ThetaStar};
+/// let grid = OccupancyGrid::from_ascii(&format!("{0}\n{0}\n{0}", ".".repeat(10)), Point::origin(), 1.0)?;
+/// let problem = Problem::new(&grid, Point::new(0.5, 0.5), Point::new(9.5, 2.5));
+/// let plan = ThetaStar::default().plan(&problem)?;
+/// // One straight segment, shorter than any 8-connected path (7 + 2 sqrt 2 = 9.83).
+/// assert_eq!(plan.waypoints.len(), 2);
+/// assert!((plan.length - 85f64.sqrt()).abs() < 1e-12);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ThetaStar {
+    params: ThetaStarParams,
+}
+
+/// Lazy Theta* (Nash, Koenig and Tovey 2010): Theta* that assumes line of sight when it
+/// generates a node and checks it only when the node is expanded, falling back to the best
+/// expanded neighbour; far fewer line-of-sight checks for paths of the same quality.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LazyThetaStar {
+    params: ThetaStarParams,
+}
+
+macro_rules! theta_common {
+    ($ty:ident, $name:literal, $lazy:literal) => {
+        impl $ty {
+            /// A planner with `params`.
+            ///
+            /// # Errors
+            /// [`PlanError::InvalidParameter`] for an out-of-range parameter.
+            pub fn new(params: ThetaStarParams) -> Result<Self, PlanError> {
+                params.validate()?;
+                Ok(Self { params })
+            }
+
+            /// The parameters.
+            pub fn params(&self) -> &ThetaStarParams {
+                &self.params
+            }
+        }
+
+        impl GridSearch for $ty {
+            fn search(
+                &self,
+                grid: &SearchGrid,
+                ctx: &mut SearchContext,
+                start: Cell,
+                goal: Cell,
+            ) -> Result<CellPath, PlanError> {
+                let (s, g) = endpoints(grid, start, goal)?;
+                let found = theta_loop(grid, ctx, s, g, &self.params, $lazy)?;
+                Ok(finish(grid, found, 0.0))
+            }
+        }
+
+        impl Planner for $ty {
+            fn name(&self) -> &str {
+                $name
+            }
+
+            fn plan(&self, problem: &Problem<'_>) -> Result<Plan, PlanError> {
+                plan_world(self, problem, self.params.output())
+            }
+        }
+    };
+}
+
+theta_common!(ThetaStar, "theta-star", false);
+theta_common!(LazyThetaStar, "lazy-theta-star", true);
+
+/// Fixed-point Euclidean cost between two padded cells, rounded up.
+#[inline]
+fn distance_cost(grid: &SearchGrid, a: u32, b: u32) -> u64 {
+    let ((ax, ay), (bx, by)) = (grid.coords(a), grid.coords(b));
+    let (dx, dy) = ((bx - ax) as Real, (by - ay) as Real);
+    ((dx * dx + dy * dy).sqrt() * UNIT_F).ceil() as u64
+}
+
+fn theta_loop(
+    grid: &SearchGrid,
+    ctx: &mut SearchContext,
+    start: u32,
+    goal: u32,
+    params: &ThetaStarParams,
+    lazy: bool,
+) -> Result<Found, PlanError> {
+    let rule = CornerRule::from_corner_cutting(params.corner_cutting);
+    let masks = grid.masks(rule);
+    let offsets = grid.offsets();
+    let (gx, gy) = grid.coords(goal);
+    let weight = params.heuristic_weight;
+    let h = |i: u32| {
+        let (x, y) = grid.coords(i);
+        let (dx, dy) = ((x - gx) as Real, (y - gy) as Real);
+        ((dx * dx + dy * dy).sqrt() * UNIT_F * weight).floor() as u64
+    };
+    let los = |a: u32, b: u32| {
+        let ((ax, ay), (bx, by)) = (grid.coords(a), grid.coords(b));
+        grid.los_from(a, bx - ax, by - ay, rule)
+    };
+    let generation = ctx.begin(grid.padded_len());
+    let closed = generation + 1;
+    ctx.nodes[start as usize] = Node {
+        g: 0,
+        parent: NONE,
+        stamp: generation,
+    };
+    let h0 = h(start);
+    ctx.push(h0, h0, start);
+    let mut explored = params.record_explored.then(Vec::new);
+    let (mut expansions, mut iterations) = (0u64, 0u64);
+    let budget = params.max_expansions;
+    while let Some(n) = ctx.pop() {
+        iterations += 1;
+        if ctx.nodes[n as usize].stamp == closed {
+            continue;
+        }
+        if lazy {
+            // SetVertex: the parent was assumed visible; if it is not, take the best
+            // expanded neighbour (there is one: the node that generated n).
+            let parent = ctx.nodes[n as usize].parent;
+            if parent != NONE && !los(parent, n) {
+                let mut best = (u64::MAX, NONE);
+                let mut bits = masks[n as usize];
+                while bits != 0 {
+                    let d = bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    let m = (n as isize + offsets[d]) as u32;
+                    let nb = ctx.nodes[m as usize];
+                    if nb.stamp == closed {
+                        let step = if d < 4 { UNIT } else { DIAGONAL_UNIT };
+                        let g = nb.g + step;
+                        if g < best.0 {
+                            best = (g, m);
+                        }
+                    }
+                }
+                debug_assert!(best.1 != NONE, "cannot fail: the generating node is closed");
+                let node = &mut ctx.nodes[n as usize];
+                node.g = best.0;
+                node.parent = best.1;
+            }
+        }
+        let node = ctx.nodes[n as usize];
+        ctx.nodes[n as usize].stamp = closed;
+        expansions += 1;
+        if let Some(e) = explored.as_mut()
+            && node.parent != NONE
+        {
+            e.push((node.parent, n));
+        }
+        if n == goal {
+            return Ok(Found {
+                path: reconstruct(ctx, goal),
+                expansions,
+                iterations,
+                explored,
+            });
+        }
+        if budget > 0 && expansions >= budget {
+            return Err(budget_error(budget));
+        }
+        let grand = node.parent;
+        let grand_g = if grand != NONE {
+            ctx.nodes[grand as usize].g
+        } else {
+            0
+        };
+        let mut bits = masks[n as usize];
+        while bits != 0 {
+            let d = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            let m = (n as isize + offsets[d]) as u32;
+            let next = ctx.nodes[m as usize];
+            if next.stamp == closed {
+                continue;
+            }
+            // Path 2 (through the grandparent) when it is in sight (assumed so by Lazy
+            // Theta*), else path 1 (the grid move).
+            let (g, parent) = if grand != NONE && (lazy || los(grand, m)) {
+                (grand_g + distance_cost(grid, grand, m), grand)
+            } else {
+                let step = if d < 4 { UNIT } else { DIAGONAL_UNIT };
+                (node.g + step, n)
+            };
+            if next.stamp != generation || g < next.g {
+                ctx.nodes[m as usize] = Node {
+                    g,
+                    parent,
+                    stamp: generation,
+                };
+                let hm = h(m);
+                ctx.push(g + hm, hm, m);
+            }
+        }
+    }
+    Err(PlanError::NoPath {
+        explored: expansions,
+    })
+}

@@ -1,0 +1,6 @@
+//! Integration tests of the planners crate: one binary, one module per topic.
+
+mod errors;
+mod properties;
+mod registry;
+mod support;

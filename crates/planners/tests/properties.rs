@@ -1,0 +1,224 @@
+//! Property tests on random grids against brute-force references: completeness,
+//! optimality, freeness, and the orderings between planners.
+
+use crate::support::{
+    MOVES8, centre, grid_from, polyline_free, reachable, segment_free_exact, shortest,
+};
+use grid::{Cell, OccupancyGrid};
+use planners::graph::{
+    AStar, AStarParams, Connectivity, CostToGo, Dijkstra, DijkstraParams, GridSearch, Heuristic,
+    Jps, LazyThetaStar, SearchContext, SearchGrid, ThetaStar,
+};
+use planners::{PlanError, Planner, Problem};
+use proptest::prelude::*;
+
+/// A random grid with start and goal cells (possibly blocked).
+#[derive(Debug, Clone)]
+struct Case {
+    grid: OccupancyGrid,
+    start: Cell,
+    goal: Cell,
+}
+
+fn case(max_side: u32) -> impl Strategy<Value = Case> {
+    (1..=max_side, 1..=max_side, 0.0..0.45f64)
+        .prop_flat_map(|(w, h, density)| {
+            let n = (w * h) as usize;
+            (
+                Just(w),
+                Just(h),
+                proptest::collection::vec(proptest::bool::weighted(density), n),
+                0..w,
+                0..h,
+                0..w,
+                0..h,
+            )
+        })
+        .prop_map(|(w, h, blocked, sx, sy, gx, gy)| {
+            let mut blocked = blocked;
+            // Keep start and goal free: blocked endpoints are tested separately.
+            blocked[(sy * w + sx) as usize] = false;
+            blocked[(gy * w + gx) as usize] = false;
+            Case {
+                grid: grid_from(w, h, &blocked),
+                start: Cell::new(sx as i32, sy as i32),
+                goal: Cell::new(gx as i32, gy as i32),
+            }
+        })
+}
+
+fn problem(c: &Case) -> Problem<'_> {
+    Problem::new(&c.grid, centre(c.start), centre(c.goal))
+}
+
+/// Runs `planner`; `Some(length)` or `None` on `NoPath` (any other error fails the test).
+fn length(planner: &dyn Planner, c: &Case) -> Result<Option<f64>, TestCaseError> {
+    match planner.plan(&problem(c)) {
+        Ok(plan) => {
+            prop_assert_eq!(plan.waypoints.first(), Some(&centre(c.start)));
+            prop_assert_eq!(plan.waypoints.last(), Some(&centre(c.goal)));
+            prop_assert!(
+                polyline_free(&c.grid, &plan.waypoints),
+                "{} returned a blocked segment: {:?}",
+                planner.name(),
+                plan.waypoints
+            );
+            prop_assert!((plan.length - planners::path_length(&plan.waypoints)).abs() < 1e-9);
+            Ok(Some(plan.length))
+        }
+        Err(PlanError::NoPath { .. }) => Ok(None),
+        Err(e) => Err(TestCaseError::fail(format!("{}: {e}", planner.name()))),
+    }
+}
+
+const TOL: f64 = 1e-6;
+
+proptest! {
+    #[test]
+    fn astar_is_complete_and_optimal(c in case(20)) {
+        let found = length(&AStar::default(), &c)?;
+        prop_assert_eq!(found.is_some(), reachable(&c.grid, c.start, c.goal));
+        let reference = shortest(&c.grid, c.start, c.goal, &MOVES8, 0.0);
+        match (found, reference) {
+            (Some(a), Some(r)) => prop_assert!((a - r).abs() < TOL, "A* {a} vs brute force {r}"),
+            (None, None) => {}
+            other => prop_assert!(false, "A* and brute force disagree: {other:?}"),
+        }
+    }
+
+    #[test]
+    fn dijkstra_and_jps_match_astar(c in case(24)) {
+        let astar = length(&AStar::default(), &c)?;
+        let dijkstra = length(&Dijkstra::default(), &c)?;
+        let jps = length(&Jps::default(), &c)?;
+        match (astar, dijkstra, jps) {
+            (Some(a), Some(d), Some(j)) => {
+                prop_assert!((a - d).abs() < 1e-9, "A* {a} vs Dijkstra {d}");
+                prop_assert!((a - j).abs() < 1e-9, "A* {a} vs JPS {j}");
+            }
+            (None, None, None) => {}
+            other => prop_assert!(false, "disagree on reachability: {other:?}"),
+        }
+    }
+
+    #[test]
+    fn theta_stars_are_free_and_never_longer_than_astar(c in case(24)) {
+        let astar = length(&AStar::default(), &c)?;
+        for planner in [&ThetaStar::default() as &dyn Planner, &LazyThetaStar::default()] {
+            let any_angle = length(planner, &c)?;
+            match (astar, any_angle) {
+                (Some(a), Some(t)) => prop_assert!(
+                    t <= a + 1e-9,
+                    "{} {t} longer than A* {a}", planner.name()
+                ),
+                (None, None) => {}
+                other => prop_assert!(false, "{} disagrees on reachability: {other:?}", planner.name()),
+            }
+        }
+    }
+
+    #[test]
+    fn four_connected_astar_is_optimal(c in case(16)) {
+        let params = AStarParams { connectivity: Connectivity::Four, ..AStarParams::default() };
+        let found = length(&AStar::new(params).unwrap(), &c)?;
+        let reference = shortest(&c.grid, c.start, c.goal, &MOVES8[..4], 0.0);
+        prop_assert_eq!(found.is_some(), reference.is_some());
+        if let (Some(a), Some(r)) = (found, reference) {
+            prop_assert!((a - r).abs() < TOL, "A* {a} vs brute force {r}");
+        }
+    }
+
+    #[test]
+    fn connection_distance_astar_is_optimal_over_its_moves(c in case(14), radius in 1.0..3.2f64) {
+        let params = AStarParams { connection_distance: radius, ..AStarParams::default() };
+        let found = length(&AStar::new(params).unwrap(), &c)?;
+        // All primitive and non-primitive offsets within the radius; non-primitive ones
+        // change nothing (they are sums of primitive ones along the same line).
+        let r = radius.floor() as i32;
+        let mut moves: Vec<(i32, i32)> = MOVES8.to_vec();
+        for dy in -r..=r {
+            for dx in -r..=r {
+                if (dx, dy) != (0, 0) && ((dx * dx + dy * dy) as f64) <= radius * radius && !moves.contains(&(dx, dy)) {
+                    moves.push((dx, dy));
+                }
+            }
+        }
+        let reference = shortest(&c.grid, c.start, c.goal, &moves, 0.0);
+        prop_assert_eq!(found.is_some(), reference.is_some());
+        if let (Some(a), Some(r)) = (found, reference) {
+            prop_assert!((a - r).abs() < TOL, "A* {a} vs brute force {r}");
+        }
+    }
+
+    #[test]
+    fn cost_layer_astar_minimises_weighted_cost(
+        c in case(14),
+        costs in proptest::collection::vec(0u8..=255, 14 * 14),
+        scale in 10.0..300.0f64,
+    ) {
+        let mut grid = c.grid.clone();
+        let n = grid.costs().len();
+        grid.costs_mut().copy_from_slice(&costs[..n]);
+        let search = SearchGrid::new(&grid, false).unwrap();
+        let mut ctx = SearchContext::new();
+        let params = AStarParams { cost_scale: scale, ..AStarParams::default() };
+        let found = AStar::new(params).unwrap().search(&search, &mut ctx, c.start, c.goal);
+        let reference = shortest(&grid, c.start, c.goal, &MOVES8, scale);
+        match (found, reference) {
+            (Ok(p), Some(r)) => prop_assert!((p.cost - r).abs() < 1e-5 * r.max(1.0), "A* {} vs {r}", p.cost),
+            (Err(PlanError::NoPath { .. }), None) => {}
+            (found, reference) => prop_assert!(false, "disagree: {found:?} vs {reference:?}"),
+        }
+    }
+
+    #[test]
+    fn cost_to_go_field_matches_searches(c in case(14)) {
+        let field = CostToGo::from_grid(&c.grid, c.goal, &DijkstraParams::default()).unwrap();
+        let reference = shortest(&c.grid, c.goal, c.start, &MOVES8, 0.0);
+        prop_assert_eq!(field.cost(c.start).is_some(), reference.is_some());
+        if let (Some(f), Some(r)) = (field.cost(c.start), reference) {
+            prop_assert!((f - r).abs() < TOL);
+            let path = field.path_from(c.start).unwrap();
+            prop_assert_eq!(path.last(), Some(&c.goal));
+            let mut len = 0.0;
+            for w in path.windows(2) {
+                prop_assert!(segment_free_exact(&c.grid, w[0], w[1]));
+                len += ((w[1].x - w[0].x) as f64).hypot((w[1].y - w[0].y) as f64);
+            }
+            prop_assert!((len - f).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn admissible_heuristics_agree_and_weighted_is_bounded(c in case(16), w in 1.0..3.0f64) {
+        let base = length(&AStar::default(), &c)?;
+        for heuristic in [Heuristic::Euclidean, Heuristic::Chebyshev, Heuristic::Zero] {
+            let p = AStarParams { heuristic, ..AStarParams::default() };
+            let l = length(&AStar::new(p).unwrap(), &c)?;
+            prop_assert_eq!(l.is_some(), base.is_some());
+            if let (Some(a), Some(b)) = (l, base) {
+                prop_assert!((a - b).abs() < 1e-9, "{heuristic:?}: {a} vs {b}");
+            }
+        }
+        let p = AStarParams { heuristic_weight: w, ..AStarParams::default() };
+        if let (Some(weighted), Some(b)) = (length(&AStar::new(p).unwrap(), &c)?, base) {
+            prop_assert!(weighted >= b - 1e-9 && weighted <= w * b + 1e-9);
+        }
+    }
+
+    #[test]
+    fn smoothing_keeps_paths_free_and_no_longer(c in case(20)) {
+        let plain = AStar::default().plan(&problem(&c));
+        let smooth = AStar::new(AStarParams { smooth: true, ..AStarParams::default() })
+            .unwrap()
+            .plan(&problem(&c));
+        match (plain, smooth) {
+            (Ok(a), Ok(s)) => {
+                prop_assert!(polyline_free(&c.grid, &s.waypoints));
+                prop_assert!(s.length <= a.length + 1e-9);
+            }
+            (Err(_), Err(_)) => {}
+            other => prop_assert!(false, "{other:?}"),
+        }
+    }
+}
