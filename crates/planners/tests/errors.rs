@@ -39,7 +39,7 @@ fn no_path_through_a_wall() {
             // jump points).
             Err(PlanError::NoPath { explored }) => {
                 assert!(
-                    explored >= 1 && explored <= 9,
+                    (1..=9).contains(&explored),
                     "{}: {explored}",
                     planner.name()
                 )

@@ -1,5 +1,6 @@
 //! Integration tests of the planners crate: one binary, one module per topic.
 
+mod benchmarks;
 mod errors;
 mod properties;
 mod registry;

@@ -6,8 +6,8 @@ use crate::support::{
 };
 use grid::{Cell, OccupancyGrid};
 use planners::graph::{
-    AStar, AStarParams, Connectivity, CostToGo, Dijkstra, DijkstraParams, GridSearch, Heuristic,
-    Jps, LazyThetaStar, SearchContext, SearchGrid, ThetaStar,
+    AStar, AStarParams, Connectivity, CornerRule, CostToGo, Dijkstra, DijkstraParams, GridSearch,
+    Heuristic, Jps, LazyThetaStar, SearchContext, SearchGrid, ThetaStar,
 };
 use planners::{PlanError, Planner, Problem};
 use proptest::prelude::*;
@@ -63,6 +63,15 @@ fn length(planner: &dyn Planner, c: &Case) -> Result<Option<f64>, TestCaseError>
                 planner.name(),
                 plan.waypoints
             );
+            // And by the grid crate's exact checker (closed cells, same corner rule).
+            for w in plan.waypoints.windows(2) {
+                prop_assert!(
+                    grid::CollisionChecker::segment_free(&c.grid, w[0], w[1]),
+                    "{}: grid checker rejects {:?}",
+                    planner.name(),
+                    w
+                );
+            }
             prop_assert!((plan.length - planners::path_length(&plan.waypoints)).abs() < 1e-9);
             Ok(Some(plan.length))
         }
@@ -74,6 +83,23 @@ fn length(planner: &dyn Planner, c: &Case) -> Result<Option<f64>, TestCaseError>
 const TOL: f64 = 1e-6;
 
 proptest! {
+    #[test]
+    fn line_of_sight_matches_the_grid_crate_and_brute_force(
+        c in case(20),
+        pairs in proptest::collection::vec((0..20i32, 0..20i32, 0..20i32, 0..20i32), 16),
+    ) {
+        let search = SearchGrid::new(&c.grid, false).unwrap();
+        for (ax, ay, bx, by) in pairs {
+            let (a, b) = (Cell::new(ax, ay), Cell::new(bx, by));
+            let ours = search.line_of_sight(a, b, CornerRule::Strict);
+            prop_assert_eq!(ours, c.grid.line_of_sight(a, b), "{:?} -> {:?}", a, b);
+            prop_assert_eq!(ours, segment_free_exact(&c.grid, a, b), "{:?} -> {:?}", a, b);
+            prop_assert_eq!(ours, search.line_of_sight(b, a, CornerRule::Strict));
+            // Corner cutting only ever opens more segments.
+            prop_assert!(!ours || search.line_of_sight(a, b, CornerRule::AllowCornerCutting));
+        }
+    }
+
     #[test]
     fn astar_is_complete_and_optimal(c in case(20)) {
         let found = length(&AStar::default(), &c)?;
@@ -107,8 +133,10 @@ proptest! {
         for planner in [&ThetaStar::default() as &dyn Planner, &LazyThetaStar::default()] {
             let any_angle = length(planner, &c)?;
             match (astar, any_angle) {
+                // Fixed-point costs: A*'s integer cost overestimates its length by at most
+                // 2^-20 cell per diagonal move.
                 (Some(a), Some(t)) => prop_assert!(
-                    t <= a + 1e-9,
+                    t <= a * (1.0 + 1e-6),
                     "{} {t} longer than A* {a}", planner.name()
                 ),
                 (None, None) => {}

@@ -292,14 +292,14 @@ impl Planner for AStar {
     fn plan(&self, problem: &Problem<'_>) -> Result<Plan, PlanError> {
         let p = &self.params;
         plan_world(
-            self,
             problem,
-            Output {
-                unknown_is_free: p.unknown_is_free,
-                every_cell: p.every_cell,
-                smooth: p.smooth,
-                rule: CornerRule::from_corner_cutting(p.corner_cutting),
-            },
+            Output::new(
+                p.unknown_is_free,
+                p.every_cell,
+                p.smooth,
+                CornerRule::from_corner_cutting(p.corner_cutting),
+            ),
+            |grid, ctx, start, goal| self.search(grid, ctx, start, goal),
         )
     }
 }

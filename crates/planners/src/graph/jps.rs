@@ -122,14 +122,14 @@ impl Planner for Jps {
     fn plan(&self, problem: &Problem<'_>) -> Result<Plan, PlanError> {
         let p = &self.params;
         plan_world(
-            self,
             problem,
-            Output {
-                unknown_is_free: p.unknown_is_free,
-                every_cell: p.every_cell,
-                smooth: p.smooth,
-                rule: CornerRule::Strict,
-            },
+            Output::new(
+                p.unknown_is_free,
+                p.every_cell,
+                p.smooth,
+                CornerRule::Strict,
+            ),
+            |grid, ctx, start, goal| self.search(grid, ctx, start, goal),
         )
     }
 }

@@ -46,4 +46,4 @@ pub use astar::{AStar, AStarParams, Connectivity, CostToGo, Dijkstra, DijkstraPa
 pub use jps::{Jps, JpsParams};
 pub use query::{CellPath, GridSearch};
 pub use space::{CornerRule, DIAGONAL_UNIT, SearchContext, SearchGrid, UNIT};
-pub use theta::{LazyThetaStar, ThetaStar, ThetaStarParams};
+pub use theta::{LazyThetaStar, LineOfSight, ThetaStar, ThetaStarParams};

@@ -4,7 +4,7 @@
 use super::space::{CornerRule, NONE, SearchContext, SearchGrid, UNIT_F};
 use crate::path::shortcut;
 use crate::{Plan, PlanError, PlanStats, Problem};
-use grid::{Cell, GridGeometry, Point, Real};
+use grid::{Cell, CollisionChecker, GridGeometry, Point, Real};
 use std::time::Instant;
 
 /// A path over grid cells, as a graph search returns it.
@@ -132,8 +132,8 @@ pub(crate) fn units_to_cells(units: u64) -> Real {
 }
 
 /// How the world-frame driver post-processes a cell path.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Output {
+#[derive(Clone, Copy)]
+pub(crate) struct Output<'a> {
     /// Whether unknown cells are traversable.
     pub unknown_is_free: bool,
     /// Keep a waypoint at every cell instead of only where the direction changes.
@@ -142,6 +142,21 @@ pub(crate) struct Output {
     pub smooth: bool,
     /// The corner rule for smoothing.
     pub rule: CornerRule,
+    /// Smooth with this exact checker between cell centres instead of grid line of sight.
+    pub checker: Option<&'a dyn CollisionChecker>,
+}
+
+impl<'a> Output<'a> {
+    /// The plain output settings: grid line of sight for smoothing.
+    pub fn new(unknown_is_free: bool, every_cell: bool, smooth: bool, rule: CornerRule) -> Self {
+        Self {
+            unknown_is_free,
+            every_cell,
+            smooth,
+            rule,
+            checker: None,
+        }
+    }
 }
 
 fn cell_of(geo: &GridGeometry, p: Point, what: &'static str) -> Result<Cell, PlanError> {
@@ -160,9 +175,9 @@ fn cell_of(geo: &GridGeometry, p: Point, what: &'static str) -> Result<Cell, Pla
 /// start's cell to the goal's cell, and returns the waypoints start, cell centres, goal
 /// (duplicates dropped).
 pub(crate) fn plan_world(
-    search: &dyn GridSearch,
     problem: &Problem<'_>,
-    out: Output,
+    out: Output<'_>,
+    search: impl FnOnce(&SearchGrid, &mut SearchContext, Cell, Cell) -> Result<CellPath, PlanError>,
 ) -> Result<Plan, PlanError> {
     let t0 = Instant::now();
     problem.validate()?;
@@ -179,11 +194,18 @@ pub(crate) fn plan_world(
         return Err(PlanError::GoalBlocked { goal: problem.goal });
     }
     let mut ctx = SearchContext::new();
-    let path = search.search(&grid, &mut ctx, start, goal)?;
+    let path = search(&grid, &mut ctx, start, goal)?;
     let mut cells = path.cells;
     if out.smooth {
-        cells = shortcut(&cells, |a, b| grid.line_of_sight(a, b, out.rule));
-    } else if !out.every_cell {
+        cells = match out.checker {
+            Some(checker) => shortcut(&cells, |a, b| {
+                checker.segment_free(geo.cell_center(a), geo.cell_center(b))
+            }),
+            None => shortcut(&cells, |a, b| grid.line_of_sight(a, b, out.rule)),
+        };
+    } else if out.every_cell {
+        cells = fill_cells(&cells);
+    } else {
         cells = merge_collinear(&cells);
     }
     let mut waypoints = Vec::with_capacity(cells.len() + 2);
@@ -217,6 +239,26 @@ fn push_distinct(points: &mut Vec<Point>, p: Point) {
     }
 }
 
+/// Inserts the intermediate cells of every orthogonal or diagonal segment (jumps of JPS);
+/// other segments (any-angle) are left as they are.
+pub(crate) fn fill_cells(cells: &[Cell]) -> Vec<Cell> {
+    let mut out: Vec<Cell> = Vec::with_capacity(cells.len());
+    for (i, &c) in cells.iter().enumerate() {
+        if i > 0 {
+            let p = cells[i - 1];
+            let (dx, dy) = (c.x - p.x, c.y - p.y);
+            if dx == 0 || dy == 0 || dx.abs() == dy.abs() {
+                let steps = dx.abs().max(dy.abs());
+                for k in 1..steps {
+                    out.push(p.offset(k * dx.signum(), k * dy.signum()));
+                }
+            }
+        }
+        out.push(c);
+    }
+    out
+}
+
 /// Drops every cell that lies on the straight continuation of the segment before it, so
 /// only turning points remain; the polyline is unchanged as a set of points.
 pub(crate) fn merge_collinear(cells: &[Cell]) -> Vec<Cell> {
@@ -239,6 +281,23 @@ pub(crate) fn merge_collinear(cells: &[Cell]) -> Vec<Cell> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn jumps_fill_with_their_cells() {
+        let c = |x, y| Cell::new(x, y);
+        assert_eq!(
+            fill_cells(&[c(0, 0), c(3, 0), c(1, 2), c(4, 3)]),
+            vec![
+                c(0, 0),
+                c(1, 0),
+                c(2, 0),
+                c(3, 0),
+                c(2, 1),
+                c(1, 2),
+                c(4, 3)
+            ]
+        );
+    }
 
     #[test]
     fn collinear_cells_merge_but_reversals_do_not() {

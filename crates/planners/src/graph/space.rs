@@ -459,6 +459,18 @@ impl SearchContext {
     pub(crate) fn pop(&mut self) -> Option<u32> {
         self.heap.pop().map(|e| e.node)
     }
+
+    /// Pops the node with the smallest key, with the key's `f`.
+    #[inline]
+    pub(crate) fn pop_entry(&mut self) -> Option<(u64, u32)> {
+        self.heap.pop().map(|e| ((e.key >> 64) as u64, e.node))
+    }
+
+    /// The smallest `f` on the open list.
+    #[inline]
+    pub(crate) fn peek_f(&self) -> Option<u64> {
+        self.heap.peek().map(|e| (e.key >> 64) as u64)
+    }
 }
 
 /// Fixed-point cost of a straight move of `length` cells scaled by `factor` (>= 1).

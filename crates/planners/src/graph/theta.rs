@@ -9,16 +9,35 @@ use super::space::{
     CornerRule, DIAGONAL_UNIT, NONE, Node, SearchContext, SearchGrid, UNIT, UNIT_F,
 };
 use crate::{Plan, PlanError, Planner, Problem};
-use grid::{Cell, Real};
+use grid::{Cell, CollisionChecker, Real};
 use serde::{Deserialize, Serialize};
+
+/// Where Theta*'s line of sight comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LineOfSight {
+    /// Exact traversal of the grid's cells (closed squares, the corner rule). Paths are free
+    /// on the grid.
+    #[default]
+    Grid,
+    /// The problem's exact [`CollisionChecker`](grid::CollisionChecker) between cell centres
+    /// (for example the true inflated shapes of a map): path vertices are still free cell
+    /// centres, but segments may cross cells the rasteriser blocked if the shapes leave
+    /// room. Every segment, including one-cell moves, is checked. Requires
+    /// [`Problem::checker`].
+    Exact,
+}
 
 /// Parameters of [`ThetaStar`] and [`LazyThetaStar`]. The search is 8-connected; the cost
 /// layer is ignored (lengths only).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ThetaStarParams {
-    /// Whether moves and lines of sight may clip the corner of one blocked cell (never pass
-    /// between two). Default false ([`CornerRule::Strict`]).
+    /// Line of sight by grid traversal or by the problem's exact checker. Default
+    /// [`LineOfSight::Grid`].
+    pub line_of_sight: LineOfSight,
+    /// Whether moves and grid lines of sight may clip the corner of one blocked cell (never
+    /// pass between two). Default false ([`CornerRule::Strict`]).
     pub corner_cutting: bool,
     /// Multiplier on the Euclidean heuristic. Default 1.
     pub heuristic_weight: Real,
@@ -35,6 +54,7 @@ pub struct ThetaStarParams {
 impl Default for ThetaStarParams {
     fn default() -> Self {
         Self {
+            line_of_sight: LineOfSight::Grid,
             corner_cutting: false,
             heuristic_weight: 1.0,
             unknown_is_free: false,
@@ -54,12 +74,27 @@ impl ThetaStarParams {
         check_non_negative("heuristic_weight", self.heuristic_weight)
     }
 
-    fn output(&self) -> Output {
-        Output {
-            unknown_is_free: self.unknown_is_free,
-            every_cell: false,
-            smooth: self.smooth,
-            rule: CornerRule::from_corner_cutting(self.corner_cutting),
+    fn rule(&self) -> CornerRule {
+        CornerRule::from_corner_cutting(self.corner_cutting)
+    }
+
+    fn plan(&self, problem: &Problem<'_>, lazy: bool) -> Result<Plan, PlanError> {
+        let mut out = Output::new(self.unknown_is_free, false, self.smooth, self.rule());
+        match self.line_of_sight {
+            LineOfSight::Grid => plan_world(problem, out, |grid, ctx, start, goal| {
+                theta_search(grid, ctx, start, goal, self, lazy, None)
+            }),
+            LineOfSight::Exact => {
+                let checker = problem.checker.ok_or(PlanError::InvalidParameter {
+                    name: "line_of_sight",
+                    value: "exact".into(),
+                    reason: "needs an exact collision checker in the problem",
+                })?;
+                out.checker = Some(checker);
+                plan_world(problem, out, |grid, ctx, start, goal| {
+                    theta_search(grid, ctx, start, goal, self, lazy, Some(checker))
+                })
+            }
         }
     }
 }
@@ -111,6 +146,22 @@ macro_rules! theta_common {
             pub fn params(&self) -> &ThetaStarParams {
                 &self.params
             }
+
+            /// As [`GridSearch::search`], with every segment checked by `checker` between
+            /// cell centres ([`LineOfSight::Exact`]) instead of grid line of sight.
+            ///
+            /// # Errors
+            /// As [`GridSearch::search`].
+            pub fn search_with_checker(
+                &self,
+                grid: &SearchGrid,
+                ctx: &mut SearchContext,
+                start: Cell,
+                goal: Cell,
+                checker: &dyn CollisionChecker,
+            ) -> Result<CellPath, PlanError> {
+                theta_search(grid, ctx, start, goal, &self.params, $lazy, Some(checker))
+            }
         }
 
         impl GridSearch for $ty {
@@ -121,9 +172,7 @@ macro_rules! theta_common {
                 start: Cell,
                 goal: Cell,
             ) -> Result<CellPath, PlanError> {
-                let (s, g) = endpoints(grid, start, goal)?;
-                let found = theta_loop(grid, ctx, s, g, &self.params, $lazy)?;
-                Ok(finish(grid, found, 0.0))
+                theta_search(grid, ctx, start, goal, &self.params, $lazy, None)
             }
         }
 
@@ -133,7 +182,7 @@ macro_rules! theta_common {
             }
 
             fn plan(&self, problem: &Problem<'_>) -> Result<Plan, PlanError> {
-                plan_world(self, problem, self.params.output())
+                self.params.plan(problem, $lazy)
             }
         }
     };
@@ -150,6 +199,48 @@ fn distance_cost(grid: &SearchGrid, a: u32, b: u32) -> u64 {
     ((dx * dx + dy * dy).sqrt() * UNIT_F).ceil() as u64
 }
 
+fn theta_search(
+    grid: &SearchGrid,
+    ctx: &mut SearchContext,
+    start: Cell,
+    goal: Cell,
+    params: &ThetaStarParams,
+    lazy: bool,
+    checker: Option<&dyn CollisionChecker>,
+) -> Result<CellPath, PlanError> {
+    let (s, g) = endpoints(grid, start, goal)?;
+    let rule = params.rule();
+    let found = match checker {
+        None => {
+            let los = |a: u32, b: u32| {
+                let ((ax, ay), (bx, by)) = (grid.coords(a), grid.coords(b));
+                grid.los_from(a, bx - ax, by - ay, rule)
+            };
+            theta_loop(grid, ctx, s, g, params, lazy, los, |_, _| true)?
+        }
+        Some(checker) => {
+            let geo = grid.geometry();
+            let free = |a: u32, b: u32| {
+                checker.segment_free(geo.cell_center(grid.cell(a)), geo.cell_center(grid.cell(b)))
+            };
+            theta_loop(grid, ctx, s, g, params, lazy, free, free)?
+        }
+    };
+    Ok(finish(grid, found, 0.0))
+}
+
+/// Theta* and Lazy Theta*. `los(a, b)` decides line of sight between any two cells,
+/// `step_ok(a, b)` whether a legal one-cell move is also free (always true with grid line
+/// of sight, where the move masks already decide).
+///
+/// Lazy Theta* deviates from Nash, Koenig and Tovey in one point: a node whose assumed
+/// parent turns out to be out of sight gets its cost corrected (from its best expanded
+/// neighbour, as in the paper) and, if that cost now exceeds the smallest key on the open
+/// list, goes back on the list instead of being expanded out of order. Both planners then
+/// expand nodes in order of their true `g + h`, which bounds every expanded node's cost by
+/// its 8-connected optimum (the A* argument with the consistent Euclidean heuristic): their
+/// paths are never longer than A*'s.
+#[allow(clippy::too_many_arguments)]
 fn theta_loop(
     grid: &SearchGrid,
     ctx: &mut SearchContext,
@@ -157,9 +248,10 @@ fn theta_loop(
     goal: u32,
     params: &ThetaStarParams,
     lazy: bool,
+    los: impl Fn(u32, u32) -> bool,
+    step_ok: impl Fn(u32, u32) -> bool,
 ) -> Result<Found, PlanError> {
-    let rule = CornerRule::from_corner_cutting(params.corner_cutting);
-    let masks = grid.masks(rule);
+    let masks = grid.masks(params.rule());
     let offsets = grid.offsets();
     let (gx, gy) = grid.coords(goal);
     let weight = params.heuristic_weight;
@@ -167,10 +259,6 @@ fn theta_loop(
         let (x, y) = grid.coords(i);
         let (dx, dy) = ((x - gx) as Real, (y - gy) as Real);
         ((dx * dx + dy * dy).sqrt() * UNIT_F * weight).floor() as u64
-    };
-    let los = |a: u32, b: u32| {
-        let ((ax, ay), (bx, by)) = (grid.coords(a), grid.coords(b));
-        grid.los_from(a, bx - ax, by - ay, rule)
     };
     let generation = ctx.begin(grid.padded_len());
     let closed = generation + 1;
@@ -184,7 +272,7 @@ fn theta_loop(
     let mut explored = params.record_explored.then(Vec::new);
     let (mut expansions, mut iterations) = (0u64, 0u64);
     let budget = params.max_expansions;
-    while let Some(n) = ctx.pop() {
+    while let Some((key_f, n)) = ctx.pop_entry() {
         iterations += 1;
         if ctx.nodes[n as usize].stamp == closed {
             continue;
@@ -201,11 +289,10 @@ fn theta_loop(
                     bits &= bits - 1;
                     let m = (n as isize + offsets[d]) as u32;
                     let nb = ctx.nodes[m as usize];
-                    if nb.stamp == closed {
+                    if nb.stamp == closed && step_ok(m, n) {
                         let step = if d < 4 { UNIT } else { DIAGONAL_UNIT };
-                        let g = nb.g + step;
-                        if g < best.0 {
-                            best = (g, m);
+                        if nb.g + step < best.0 {
+                            best = (nb.g + step, m);
                         }
                     }
                 }
@@ -213,6 +300,12 @@ fn theta_loop(
                 let node = &mut ctx.nodes[n as usize];
                 node.g = best.0;
                 node.parent = best.1;
+            }
+            let hn = h(n);
+            let f = ctx.nodes[n as usize].g + hn;
+            if f > key_f && ctx.peek_f().is_some_and(|min| min < f) {
+                ctx.push(f, hn, n);
+                continue;
             }
         }
         let node = ctx.nodes[n as usize];
@@ -246,7 +339,7 @@ fn theta_loop(
             bits &= bits - 1;
             let m = (n as isize + offsets[d]) as u32;
             let next = ctx.nodes[m as usize];
-            if next.stamp == closed {
+            if next.stamp == closed || !step_ok(n, m) {
                 continue;
             }
             // Path 2 (through the grandparent) when it is in sight (assumed so by Lazy
