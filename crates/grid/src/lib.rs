@@ -57,6 +57,7 @@ mod predicates;
 pub mod raster;
 pub mod ros;
 mod shape;
+pub mod svg;
 
 pub use checker::{CollisionChecker, ShapeChecker};
 pub use distance::{DistanceField, DistanceParams};

@@ -8,3 +8,4 @@ mod los;
 mod map;
 mod movingai;
 mod ros;
+mod svg;
