@@ -1,0 +1,10 @@
+//! Integration tests of it2fuzzy, one module per topic.
+
+mod alloc;
+mod common;
+mod config;
+mod mf;
+mod reduce;
+mod sets;
+mod studies;
+mod system;

@@ -1,0 +1,121 @@
+//! The dissertation's systems: every fixture loads; Case Study I against Table 7.9.
+
+use std::path::PathBuf;
+
+use it2fuzzy::System;
+
+fn fixtures() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/fis")
+}
+
+fn load(name: &str) -> System {
+    System::from_path(fixtures().join(name)).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn every_fixture_loads_and_evaluates() {
+    let mut n = 0;
+    for entry in std::fs::read_dir(fixtures()).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let s = System::from_path(&path).unwrap_or_else(|e| panic!("{e}"));
+            let mid = s.domain_midpoints();
+            let y = s.evaluate(&mid).unwrap().first().unwrap();
+            assert!(
+                y.lower <= y.crisp && y.crisp <= y.upper,
+                "{}",
+                path.display()
+            );
+            n += 1;
+        }
+    }
+    assert_eq!(n, 7);
+}
+
+#[test]
+fn the_five_set_fixture_is_the_builtin_case_study() {
+    let file = load("case-study-1-5set.toml");
+    let code = it2fuzzy::studies::case_study_1().unwrap();
+    assert_eq!(file.rules().len(), 25);
+    for (d, c) in [(19.28, 1.5), (21.52, 2.48), (31.92, 1.0), (24.0, 3.3)] {
+        assert_eq!(
+            file.evaluate(&[d, c]).unwrap().first(),
+            code.evaluate(&[d, c]).unwrap().first()
+        );
+    }
+}
+
+/// Table 7.8 inputs, the dissertation's Table 7.9 score, and this reconstruction's KM value.
+/// The reconstruction's output sets are evenly spaced (the poll-based Figure 7.6 is lost), so
+/// the values sit 0.3-0.8 below the dissertation's; the ordering and the gaps are the
+/// dissertation's. See the fixture's comments.
+const TABLE_7_9: [(&str, f64, f64, f64, f64); 3] = [
+    ("PFM/A*", 19.28, 1.50, 8.24, 7.903),
+    ("PRM", 21.52, 2.48, 7.43, 6.924),
+    ("generic", 31.92, 1.00, 3.30, 2.539),
+];
+
+#[test]
+fn case_study_1_against_table_7_9() {
+    let s = load("case-study-1-5set.toml");
+    let mut got = Vec::new();
+    for (name, d, c, paper, ours) in TABLE_7_9 {
+        let y = s
+            .evaluate_named([("distance", d), ("cpa", c)])
+            .unwrap()
+            .output("score")
+            .unwrap();
+        assert!((y.crisp - ours).abs() < 1e-3, "{name}: {y:?}");
+        assert!(
+            (y.crisp - paper).abs() < 0.8,
+            "{name}: {} vs Table 7.9 {paper}",
+            y.crisp
+        );
+        got.push(y.crisp);
+    }
+    // As in the dissertation: PFM/A* > PRM > generic, with a clear 5-set gap between the two
+    // planners (0.81 there).
+    assert!(got[0] > got[1] && got[1] > got[2]);
+    assert!(got[0] - got[1] > 0.5);
+    // The 3-set system separates the planners less (Table 7.9: 7.79 vs 7.82) and still puts
+    // the generic planner far below.
+    let s3 = load("case-study-1-3set.toml");
+    let y3: Vec<f64> = TABLE_7_9
+        .iter()
+        .map(|&(_, d, c, _, _)| s3.evaluate(&[d, c]).unwrap().first().unwrap().crisp)
+        .collect();
+    assert!((y3[0] - y3[1]).abs() < got[0] - got[1], "{y3:?}");
+    assert!(y3[2] < y3[0] - 1.5 && y3[2] < y3[1] - 1.5, "{y3:?}");
+}
+
+#[test]
+fn case_study_5_battery_threshold_is_crisp() {
+    let s = load("case-study-5.toml");
+    let score = |b: f64, v: f64| {
+        s.evaluate_named([("battery", b), ("survey", v)])
+            .unwrap()
+            .first()
+            .unwrap()
+            .crisp
+    };
+    // Below 10 % the crisp "very low" set fires: a step down at the threshold.
+    assert!(score(9.9, 100.0) < score(10.1, 100.0) - 1.0);
+    // Best: 10-30 % battery with all surveys done; worse with charge left over.
+    assert!(score(20.0, 100.0) > score(80.0, 100.0));
+    assert!(score(20.0, 100.0) > score(20.0, 30.0));
+}
+
+#[test]
+fn station_keeping_and_docking_decrease_with_the_input() {
+    for (file, input, hi) in [
+        ("case-study-6-station-keeping.toml", "distance", 20.0),
+        ("case-study-6-docking.toml", "time", 300.0),
+    ] {
+        let s = load(file);
+        let sweep = s.sweep("score", input, 21, None).unwrap();
+        let v: Vec<f64> = sweep.values.iter().map(|c| c.unwrap().crisp).collect();
+        assert!(v.windows(2).all(|w| w[1] <= w[0] + 1e-9), "{file}: {v:?}");
+        assert!(v[0] > 8.0 && v[20] < 2.0, "{file}: {v:?}");
+        assert_eq!(sweep.x[20], hi);
+    }
+}
