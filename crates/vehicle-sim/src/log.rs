@@ -1,0 +1,563 @@
+//! The fixed-rate trajectory log and its CSV format.
+//!
+//! # CSV columns
+//!
+//! One header row, then one row per record. Frame and units as the [`grid`] crate: x east, y
+//! north, metres, seconds; headings in radians counter-clockwise from east unless the column
+//! name says `_deg` (compass degrees, 0 = north, clockwise, as MOOS-IvP's NAV_HEADING).
+//!
+//! | column | unit | meaning | on read |
+//! | --- | --- | --- | --- |
+//! | `t` | s | time since launch, non-decreasing | required |
+//! | `x`, `y` | m | true position (for a real run: the best position estimate) | required |
+//! | `heading_rad` | rad | true heading, CCW from east, (-pi, pi] | this or `heading_deg` |
+//! | `heading_deg` | deg | the same heading in compass degrees [0, 360) | used if `heading_rad` is absent |
+//! | `speed` | m/s | speed over ground | required |
+//! | `surge`, `sway` | m/s | body velocity through the water (sway to port) | optional |
+//! | `yaw_rate` | rad/s | CCW | optional |
+//! | `battery` | 0-1 | remaining charge, fraction of capacity | optional |
+//! | `energy_wh` | Wh | energy drawn since launch | optional |
+//! | `meas_x`, `meas_y`, `meas_heading_rad`, `meas_speed` | m, rad, m/s | measured state the autonomy saw | optional, all four together |
+//! | `meas_valid` | 0/1 | 0 during a positioning dropout | optional (default 1) |
+//! | `cmd_port`, `cmd_starboard` | [-1, 1] | commanded thrust | optional, both together |
+//! | `thrust_port`, `thrust_starboard` | [-1, 1] | actual thrust after lag and faults | optional, both together |
+//! | `des_heading_rad`, `des_speed` | rad, m/s | guidance setpoint (empty when idle) | optional, both together |
+//! | `events` | JSON | array of [`Event`]s with `t` after the previous row's and up to this row's | optional |
+//!
+//! Optional cells may be empty (no value in that row). Unknown columns are ignored, so logs
+//! from other tools can carry extra data. Numbers are written with Rust's shortest
+//! round-trip formatting, so writing and reading a log gives back the same `f64`s.
+
+use crate::events::Event;
+use crate::model::ThrustCommand;
+use grid::{Point, Real, compass_deg_to_yaw, wrap_angle, yaw_to_compass_deg};
+use std::collections::HashMap;
+use std::io;
+use std::path::Path;
+
+/// The columns [`TrajectoryLog::write_csv`] writes, in order.
+pub const COLUMNS: [&str; 23] = [
+    "t",
+    "x",
+    "y",
+    "heading_rad",
+    "heading_deg",
+    "speed",
+    "surge",
+    "sway",
+    "yaw_rate",
+    "battery",
+    "energy_wh",
+    "meas_x",
+    "meas_y",
+    "meas_heading_rad",
+    "meas_speed",
+    "meas_valid",
+    "cmd_port",
+    "cmd_starboard",
+    "thrust_port",
+    "thrust_starboard",
+    "des_heading_rad",
+    "des_speed",
+    "events",
+];
+
+/// The measured state at a record.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MeasuredRecord {
+    /// Measured x, m.
+    pub x: Real,
+    /// Measured y, m.
+    pub y: Real,
+    /// Measured heading, rad CCW from east.
+    pub heading: Real,
+    /// Measured speed over ground, m/s.
+    pub speed: Real,
+    /// False during a positioning dropout.
+    pub valid: bool,
+}
+
+/// A guidance setpoint at a record.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SetpointRecord {
+    /// Desired heading, rad CCW from east.
+    pub heading: Real,
+    /// Desired speed, m/s.
+    pub speed: Real,
+}
+
+/// One row of the log. Simulated logs fill every field; logs read from other sources may
+/// leave the optional ones `None`.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct LogRecord {
+    /// Time since launch, s.
+    pub t: Real,
+    /// True east position, m.
+    pub x: Real,
+    /// True north position, m.
+    pub y: Real,
+    /// True heading, rad CCW from east.
+    pub heading: Real,
+    /// Speed over ground, m/s.
+    pub speed: Real,
+    /// Surge through the water, m/s.
+    pub surge: Option<Real>,
+    /// Sway through the water, m/s.
+    pub sway: Option<Real>,
+    /// Yaw rate, rad/s.
+    pub yaw_rate: Option<Real>,
+    /// Remaining charge, fraction of capacity.
+    pub battery: Option<Real>,
+    /// Energy drawn since launch, Wh.
+    pub energy_wh: Option<Real>,
+    /// What the autonomy measured.
+    pub measured: Option<MeasuredRecord>,
+    /// Commanded thrusts.
+    pub command: Option<ThrustCommand>,
+    /// Actual thrusts.
+    pub thrust: Option<ThrustCommand>,
+    /// Guidance setpoint.
+    pub setpoint: Option<SetpointRecord>,
+}
+
+impl LogRecord {
+    /// The true position.
+    pub fn position(&self) -> Point {
+        Point::new(self.x, self.y)
+    }
+
+    /// The heading in compass degrees (0 = north, clockwise).
+    pub fn heading_compass_deg(&self) -> Real {
+        yaw_to_compass_deg(self.heading)
+    }
+}
+
+/// A fixed-rate log of a run: records and the events between them.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct TrajectoryLog {
+    /// Records in time order.
+    pub records: Vec<LogRecord>,
+    /// Events in time order.
+    pub events: Vec<Event>,
+}
+
+/// Errors writing or reading a CSV log. Each names the line (1-based, the header is line 1)
+/// and column where the problem is.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum LogError {
+    /// The file could not be opened, read or written.
+    #[error("cannot access log file {path}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The system's reason.
+        #[source]
+        source: io::Error,
+    },
+    /// Malformed CSV (a row with the wrong number of fields, bad quoting, invalid UTF-8).
+    #[error("malformed csv at line {line}")]
+    Csv {
+        /// 1-based line.
+        line: u64,
+        /// The CSV parser's complaint.
+        #[source]
+        source: csv::Error,
+    },
+    /// A required column is absent from the header. Add it (see the column table in the
+    /// [module docs](self)).
+    #[error("missing column {column:?}{}; header has: {found}", needed_by.map(|c| format!(" (needed with {c:?})")).unwrap_or_default())]
+    MissingColumn {
+        /// The missing column.
+        column: &'static str,
+        /// The column that requires it, for grouped columns.
+        needed_by: Option<&'static str>,
+        /// The header as read, comma-separated.
+        found: String,
+    },
+    /// A required cell is empty.
+    #[error("line {line}: column {column:?} is empty")]
+    MissingValue {
+        /// 1-based line.
+        line: u64,
+        /// Column name.
+        column: String,
+    },
+    /// A cell is not a number.
+    #[error("line {line}: column {column:?} is not a number: {value:?}")]
+    NotNumeric {
+        /// 1-based line.
+        line: u64,
+        /// Column name.
+        column: String,
+        /// The cell.
+        value: String,
+    },
+    /// A cell is NaN. Logs must not contain NaN; leave an optional cell empty instead.
+    #[error("line {line}: column {column:?} is NaN")]
+    NanValue {
+        /// 1-based line.
+        line: u64,
+        /// Column name.
+        column: String,
+    },
+    /// A cell is infinite.
+    #[error("line {line}: column {column:?} is infinite: {value:?}")]
+    InfiniteValue {
+        /// 1-based line.
+        line: u64,
+        /// Column name.
+        column: String,
+        /// The cell.
+        value: String,
+    },
+    /// Time goes backwards. Sort the log by time (MOOS alogs, for one, are not sorted).
+    #[error("line {line}: time {t} is before the previous row's {previous}")]
+    NonMonotonicTime {
+        /// 1-based line.
+        line: u64,
+        /// Previous row's time, s.
+        previous: Real,
+        /// This row's time, s.
+        t: Real,
+    },
+    /// A 0/1 flag column holds something else.
+    #[error("line {line}: column {column:?} must be 0 or 1 (or true/false), got {value:?}")]
+    BadFlag {
+        /// 1-based line.
+        line: u64,
+        /// Column name.
+        column: String,
+        /// The cell.
+        value: String,
+    },
+    /// The `events` cell is not a JSON array of events.
+    #[error("line {line}: events cell is not a JSON array of events: {reason}")]
+    BadEvents {
+        /// 1-based line.
+        line: u64,
+        /// The JSON parser's complaint.
+        reason: String,
+    },
+}
+
+fn num(v: Real) -> String {
+    format!("{v}")
+}
+
+fn opt(v: Option<Real>) -> String {
+    v.map(num).unwrap_or_default()
+}
+
+impl TrajectoryLog {
+    /// An empty log.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Duration from the first to the last record, s (0 for fewer than two records).
+    pub fn duration(&self) -> Real {
+        match (self.records.first(), self.records.last()) {
+            (Some(a), Some(b)) => b.t - a.t,
+            _ => 0.0,
+        }
+    }
+
+    /// Length of the true track, sum of the distances between consecutive records, m
+    /// (dissertation eq. 7.1).
+    pub fn path_length(&self) -> Real {
+        self.records
+            .windows(2)
+            .map(|w| (w[1].position() - w[0].position()).norm())
+            .sum()
+    }
+
+    /// Writes the log as CSV (columns: [`COLUMNS`]).
+    ///
+    /// # Errors
+    /// [`LogError::Csv`] if the writer fails.
+    pub fn write_csv<W: io::Write>(&self, writer: W) -> Result<(), LogError> {
+        let mut w = csv::Writer::from_writer(writer);
+        let wrap = |e: csv::Error| LogError::Csv { line: 0, source: e };
+        w.write_record(COLUMNS).map_err(wrap)?;
+        let mut next_event = 0;
+        let n = self.records.len();
+        for (i, r) in self.records.iter().enumerate() {
+            let last = i + 1 == n;
+            let start = next_event;
+            while next_event < self.events.len() && (last || self.events[next_event].t <= r.t) {
+                next_event += 1;
+            }
+            let events = if start == next_event {
+                String::new()
+            } else {
+                serde_json::to_string(&self.events[start..next_event])
+                    .expect("cannot fail: events serialise to JSON")
+            };
+            let m = r.measured;
+            let row: [String; 23] = [
+                num(r.t),
+                num(r.x),
+                num(r.y),
+                num(r.heading),
+                num(yaw_to_compass_deg(r.heading)),
+                num(r.speed),
+                opt(r.surge),
+                opt(r.sway),
+                opt(r.yaw_rate),
+                opt(r.battery),
+                opt(r.energy_wh),
+                opt(m.map(|m| m.x)),
+                opt(m.map(|m| m.y)),
+                opt(m.map(|m| m.heading)),
+                opt(m.map(|m| m.speed)),
+                m.map(|m| if m.valid { "1" } else { "0" }.to_string())
+                    .unwrap_or_default(),
+                opt(r.command.map(|c| c.port)),
+                opt(r.command.map(|c| c.starboard)),
+                opt(r.thrust.map(|c| c.port)),
+                opt(r.thrust.map(|c| c.starboard)),
+                opt(r.setpoint.map(|s| s.heading)),
+                opt(r.setpoint.map(|s| s.speed)),
+                events,
+            ];
+            w.write_record(&row).map_err(wrap)?;
+        }
+        w.flush().map_err(|e| wrap(e.into()))
+    }
+
+    /// The log as a CSV string.
+    ///
+    /// # Errors
+    /// As [`TrajectoryLog::write_csv`].
+    pub fn to_csv_string(&self) -> Result<String, LogError> {
+        let mut buf = Vec::new();
+        self.write_csv(&mut buf)?;
+        Ok(String::from_utf8(buf).expect("cannot fail: the writer only writes UTF-8"))
+    }
+
+    /// Writes the log to a CSV file.
+    ///
+    /// # Errors
+    /// [`LogError::Io`] naming the file, or as [`TrajectoryLog::write_csv`].
+    pub fn write_csv_file(&self, path: impl AsRef<Path>) -> Result<(), LogError> {
+        let path = path.as_ref();
+        let f = std::fs::File::create(path).map_err(|source| LogError::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
+        self.write_csv(io::BufWriter::new(f))
+    }
+
+    /// Reads a CSV log from a file.
+    ///
+    /// # Errors
+    /// [`LogError::Io`] naming the file, or as [`TrajectoryLog::read_csv`].
+    pub fn read_csv_file(path: impl AsRef<Path>) -> Result<Self, LogError> {
+        let path = path.as_ref();
+        let f = std::fs::File::open(path).map_err(|source| LogError::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
+        Self::read_csv(io::BufReader::new(f))
+    }
+
+    /// Reads a CSV log (see the [module docs](self) for the columns).
+    ///
+    /// ```
+    /// use vehicle_sim::{LogError, TrajectoryLog};
+    /// let log = TrajectoryLog::read_csv("t,x,y,heading_deg,speed\n0,0,0,90,1\n1,1,0,90,1\n".as_bytes())?;
+    /// assert_eq!(log.records.len(), 2);
+    /// assert!(log.records[0].heading.abs() < 1e-12); // compass 90 = east = yaw 0
+    /// let err = TrajectoryLog::read_csv("t,x,y,heading_rad,speed\n0,0,NaN,0,1\n".as_bytes());
+    /// assert!(matches!(err, Err(LogError::NanValue { line: 2, .. })));
+    /// # Ok::<(), LogError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`LogError`] naming the line and column of the first problem.
+    pub fn read_csv<R: io::Read>(reader: R) -> Result<Self, LogError> {
+        let mut rdr = csv::ReaderBuilder::new()
+            .has_headers(true)
+            .trim(csv::Trim::All)
+            .from_reader(reader);
+        let header = rdr
+            .headers()
+            .map_err(|e| LogError::Csv { line: 1, source: e })?
+            .clone();
+        let cols: HashMap<&str, usize> = header.iter().enumerate().map(|(i, h)| (h, i)).collect();
+        let found = header.iter().collect::<Vec<_>>().join(",");
+        let missing =
+            |column: &'static str, needed_by: Option<&'static str>| LogError::MissingColumn {
+                column,
+                needed_by,
+                found: found.clone(),
+            };
+        let req = |name: &'static str| cols.get(name).copied().ok_or_else(|| missing(name, None));
+        let (ct, cx, cy, cs) = (req("t")?, req("x")?, req("y")?, req("speed")?);
+        let heading = match (cols.get("heading_rad"), cols.get("heading_deg")) {
+            (Some(&i), _) => (i, false),
+            (None, Some(&i)) => (i, true),
+            (None, None) => return Err(missing("heading_rad", None)),
+        };
+        let get = |name: &str| cols.get(name).copied();
+        // A group is all-or-none in the header.
+        let group = |names: &[&'static str]| -> Result<Option<Vec<usize>>, LogError> {
+            let present: Vec<Option<usize>> = names.iter().map(|n| get(n)).collect();
+            match present.iter().position(|p| p.is_some()) {
+                None => Ok(None),
+                Some(first) => {
+                    if let Some(k) = present.iter().position(|p| p.is_none()) {
+                        return Err(missing(names[k], Some(names[first])));
+                    }
+                    Ok(Some(present.into_iter().flatten().collect()))
+                }
+            }
+        };
+        let meas = group(&["meas_x", "meas_y", "meas_heading_rad", "meas_speed"])?;
+        let meas_valid = get("meas_valid");
+        let cmd = group(&["cmd_port", "cmd_starboard"])?;
+        let thr = group(&["thrust_port", "thrust_starboard"])?;
+        let des = group(&["des_heading_rad", "des_speed"])?;
+        let (c_surge, c_sway, c_rate, c_bat, c_energy, c_events) = (
+            get("surge"),
+            get("sway"),
+            get("yaw_rate"),
+            get("battery"),
+            get("energy_wh"),
+            get("events"),
+        );
+
+        let mut log = TrajectoryLog::new();
+        let mut prev_t: Option<Real> = None;
+        for rec in rdr.records() {
+            let rec = rec.map_err(|e| LogError::Csv {
+                line: e.position().map_or(0, |p| p.line()),
+                source: e,
+            })?;
+            let line = rec.position().map_or(0, |p| p.line());
+            let name = |i: usize| header.get(i).unwrap_or("?").to_string();
+            let cell = |i: usize| rec.get(i).unwrap_or("");
+            let parse = |i: usize| -> Result<Option<Real>, LogError> {
+                let s = cell(i);
+                if s.is_empty() {
+                    return Ok(None);
+                }
+                let v: Real = s.parse().map_err(|_| LogError::NotNumeric {
+                    line,
+                    column: name(i),
+                    value: s.to_string(),
+                })?;
+                if v.is_nan() {
+                    Err(LogError::NanValue {
+                        line,
+                        column: name(i),
+                    })
+                } else if v.is_infinite() {
+                    Err(LogError::InfiniteValue {
+                        line,
+                        column: name(i),
+                        value: s.to_string(),
+                    })
+                } else {
+                    Ok(Some(v))
+                }
+            };
+            let required = |i: usize| -> Result<Real, LogError> {
+                parse(i)?.ok_or_else(|| LogError::MissingValue {
+                    line,
+                    column: name(i),
+                })
+            };
+            let optional =
+                |c: Option<usize>| -> Result<Option<Real>, LogError> { c.map_or(Ok(None), parse) };
+            // A group's cells in one row are all empty (None) or all present.
+            let row_group = |g: &Option<Vec<usize>>| -> Result<Option<Vec<Real>>, LogError> {
+                let Some(idx) = g else { return Ok(None) };
+                let vals = idx
+                    .iter()
+                    .map(|&i| parse(i))
+                    .collect::<Result<Vec<_>, _>>()?;
+                if vals.iter().all(|v| v.is_none()) {
+                    return Ok(None);
+                }
+                if let Some(k) = vals.iter().position(|v| v.is_none()) {
+                    return Err(LogError::MissingValue {
+                        line,
+                        column: name(idx[k]),
+                    });
+                }
+                Ok(Some(vals.into_iter().flatten().collect()))
+            };
+            let t = required(ct)?;
+            if let Some(p) = prev_t
+                && t < p
+            {
+                return Err(LogError::NonMonotonicTime {
+                    line,
+                    previous: p,
+                    t,
+                });
+            }
+            prev_t = Some(t);
+            let h = required(heading.0)?;
+            let heading_rad = if heading.1 {
+                compass_deg_to_yaw(h)
+            } else {
+                wrap_angle(h)
+            };
+            let valid = match meas_valid.map(&cell) {
+                None | Some("") | Some("1") | Some("true") => true,
+                Some("0") | Some("false") => false,
+                Some(other) => {
+                    return Err(LogError::BadFlag {
+                        line,
+                        column: "meas_valid".into(),
+                        value: other.to_string(),
+                    });
+                }
+            };
+            let measured = row_group(&meas)?.map(|v| MeasuredRecord {
+                x: v[0],
+                y: v[1],
+                heading: v[2],
+                speed: v[3],
+                valid,
+            });
+            let pair = |g: &Option<Vec<usize>>| -> Result<Option<ThrustCommand>, LogError> {
+                Ok(row_group(g)?.map(|v| ThrustCommand::new(v[0], v[1])))
+            };
+            log.records.push(LogRecord {
+                t,
+                x: required(cx)?,
+                y: required(cy)?,
+                heading: heading_rad,
+                speed: required(cs)?,
+                surge: optional(c_surge)?,
+                sway: optional(c_sway)?,
+                yaw_rate: optional(c_rate)?,
+                battery: optional(c_bat)?,
+                energy_wh: optional(c_energy)?,
+                measured,
+                command: pair(&cmd)?,
+                thrust: pair(&thr)?,
+                setpoint: row_group(&des)?.map(|v| SetpointRecord {
+                    heading: v[0],
+                    speed: v[1],
+                }),
+            });
+            if let Some(i) = c_events {
+                let s = cell(i);
+                if !s.is_empty() {
+                    let evs: Vec<Event> =
+                        serde_json::from_str(s).map_err(|e| LogError::BadEvents {
+                            line,
+                            reason: e.to_string(),
+                        })?;
+                    log.events.extend(evs);
+                }
+            }
+        }
+        Ok(log)
+    }
+}

@@ -1,0 +1,346 @@
+//! The true world: obstacles as exact parry shapes (known a priori or not) and the current,
+//! with the ray casts the range sensors use.
+//!
+//! Ray casts are exact (parry's `RayCast` on each shape). A scan of many beams uses an
+//! angular broad phase: each obstacle's bounding circle subtends an interval of bearings
+//! from the sensor, and only the beams inside it are cast against that obstacle, nearest
+//! hit first kept, so a 360-beam scan costs about one cast per beam per obstacle it can see.
+
+use crate::current::Current;
+use crate::error::SimError;
+use grid::parry::query::Ray;
+use grid::parry::shape::SharedShape;
+use grid::{Obstacle, Point, Real, Vector, na, wrap_angle};
+
+/// A fan of beams for [`World::scan`]: beam `i` points along world bearing `first + i *
+/// step` (radians CCW from east) with unit direction `dirs[i]`.
+#[derive(Clone, Copy, Debug)]
+pub struct BeamFan<'a> {
+    /// Bearing of beam 0, rad.
+    pub first: Real,
+    /// Angle between beams, rad.
+    pub step: Real,
+    /// Unit direction of each beam, world frame.
+    pub dirs: &'a [Vector],
+    /// Whether the beams wrap around a full turn (`dirs.len() * step = 2 pi`).
+    pub full_circle: bool,
+}
+
+/// A ray cast result.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RayHit {
+    /// Distance along the ray, m.
+    pub range: Real,
+    /// Index of the obstacle hit.
+    pub obstacle: usize,
+}
+
+#[derive(Clone)]
+struct Prepared {
+    iso: na::Isometry2<Real>,
+    shape: SharedShape,
+    center: Point,
+    radius: Real,
+    min: Point,
+    max: Point,
+}
+
+impl std::fmt::Debug for Prepared {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Prepared")
+            .field("center", &self.center)
+            .field("radius", &self.radius)
+            .finish_non_exhaustive()
+    }
+}
+
+/// The true obstacles and the current. Obstacles not known a priori are the ones whose
+/// first detection raises [`crate::EventKind::ObstacleDetected`].
+#[derive(Clone, Debug, Default)]
+pub struct World {
+    obstacles: Vec<Obstacle>,
+    known: Vec<bool>,
+    prepared: Vec<Prepared>,
+    current: Current,
+}
+
+impl World {
+    /// A world with no obstacles and still water.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// A world with `known` obstacles (indices `0..known.len()`) followed by `unknown` ones.
+    ///
+    /// # Errors
+    /// [`SimError::Obstacle`] for an invalid shape.
+    pub fn from_obstacles(known: &[Obstacle], unknown: &[Obstacle]) -> Result<Self, SimError> {
+        let mut w = Self::new();
+        for o in known {
+            w.add_obstacle(o.clone(), true)?;
+        }
+        for o in unknown {
+            w.add_obstacle(o.clone(), false)?;
+        }
+        Ok(w)
+    }
+
+    /// Adds an obstacle; returns its index.
+    ///
+    /// # Errors
+    /// [`SimError::Obstacle`] for an invalid shape.
+    pub fn add_obstacle(&mut self, obstacle: Obstacle, known: bool) -> Result<usize, SimError> {
+        let index = self.obstacles.len();
+        let (iso, shape) = obstacle
+            .to_parry()
+            .map_err(|source| SimError::Obstacle { index, source })?;
+        let sphere = shape.compute_bounding_sphere(&iso);
+        let aabb = shape.compute_aabb(&iso);
+        self.prepared.push(Prepared {
+            iso,
+            shape,
+            center: *sphere.center(),
+            radius: sphere.radius(),
+            min: aabb.mins,
+            max: aabb.maxs,
+        });
+        self.obstacles.push(obstacle);
+        self.known.push(known);
+        Ok(index)
+    }
+
+    /// The same world with `current`.
+    ///
+    /// # Errors
+    /// As [`Current::validate`].
+    pub fn with_current(mut self, current: Current) -> Result<Self, SimError> {
+        current.validate()?;
+        self.current = current;
+        Ok(self)
+    }
+
+    /// The obstacles, in index order.
+    pub fn obstacles(&self) -> &[Obstacle] {
+        &self.obstacles
+    }
+
+    /// Whether obstacle `index` is known a priori (false also for a bad index).
+    pub fn is_known(&self, index: usize) -> bool {
+        self.known.get(index).copied().unwrap_or(false)
+    }
+
+    /// The current.
+    pub fn current(&self) -> &Current {
+        &self.current
+    }
+
+    /// The nearest hit of the ray from `origin` along unit `dir` within `max_range`.
+    pub fn cast_ray(&self, origin: Point, dir: Vector, max_range: Real) -> Option<RayHit> {
+        let ray = Ray::new(origin, dir);
+        let mut best: Option<RayHit> = None;
+        for (j, p) in self.prepared.iter().enumerate() {
+            let limit = best.map_or(max_range, |h| h.range);
+            if !slab_hits(origin, dir, p.min, p.max, limit) {
+                continue;
+            }
+            if let Some(toi) = p.shape.cast_ray(&p.iso, &ray, limit, true)
+                && best.is_none_or(|h| toi < h.range)
+            {
+                best = Some(RayHit {
+                    range: toi,
+                    obstacle: j,
+                });
+            }
+        }
+        best
+    }
+
+    /// Casts the beams of `fan` from `origin`, writing the nearest hit within `max_range` of
+    /// each beam to `out` (resized to the beam count).
+    pub fn scan(
+        &self,
+        origin: Point,
+        fan: &BeamFan<'_>,
+        max_range: Real,
+        out: &mut Vec<Option<RayHit>>,
+    ) {
+        let BeamFan {
+            first,
+            step,
+            dirs,
+            full_circle,
+        } = *fan;
+        let n = dirs.len();
+        out.clear();
+        out.resize(n, None);
+        if n == 0 {
+            return;
+        }
+        let mid = (n as Real - 1.0) / 2.0;
+        let fov_centre = first + mid * step;
+        for (j, p) in self.prepared.iter().enumerate() {
+            let to_c = p.center - origin;
+            let d = to_c.norm();
+            if d - p.radius > max_range {
+                continue;
+            }
+            let (lo, hi) = if d <= p.radius || step <= 0.0 {
+                (0_i64, n as i64 - 1)
+            } else {
+                let w = (p.radius / d).asin();
+                let rel = wrap_angle(to_c.y.atan2(to_c.x) - fov_centre);
+                let a = ((rel - w) / step + mid).ceil() as i64;
+                let b = ((rel + w) / step + mid).floor() as i64;
+                if b - a + 1 >= n as i64 {
+                    (0, n as i64 - 1)
+                } else {
+                    (a, b)
+                }
+            };
+            for k in lo..=hi {
+                let i = if full_circle {
+                    k.rem_euclid(n as i64) as usize
+                } else if k < 0 || k >= n as i64 {
+                    continue;
+                } else {
+                    k as usize
+                };
+                let limit = out[i].map_or(max_range, |h| h.range);
+                // The bounding circle is loose for long shapes such as walls: a slab test
+                // against the box is far cheaper than the exact cast.
+                if !slab_hits(origin, dirs[i], p.min, p.max, limit) {
+                    continue;
+                }
+                let ray = Ray::new(origin, dirs[i]);
+                if let Some(toi) = p.shape.cast_ray(&p.iso, &ray, limit, true)
+                    && out[i].is_none_or(|h| toi < h.range)
+                {
+                    out[i] = Some(RayHit {
+                        range: toi,
+                        obstacle: j,
+                    });
+                }
+            }
+        }
+    }
+
+    /// The first obstacle within `radius` of `p` (contact of a circular footprint), if any.
+    pub fn contact(&self, p: Point, radius: Real) -> Option<usize> {
+        self.prepared.iter().position(|o| {
+            (o.center - p).norm() <= o.radius + radius
+                && o.shape.distance_to_point(&o.iso, &p, true) <= radius
+        })
+    }
+
+    /// The nearest obstacle to `p` and its distance (0 inside), if there are obstacles.
+    pub fn nearest(&self, p: Point) -> Option<(usize, Real)> {
+        let mut best: Option<(usize, Real)> = None;
+        for (j, o) in self.prepared.iter().enumerate() {
+            let lower = (o.center - p).norm() - o.radius;
+            if best.is_some_and(|(_, d)| lower >= d) {
+                continue;
+            }
+            let d = o.shape.distance_to_point(&o.iso, &p, true);
+            if best.is_none_or(|(_, b)| d < b) {
+                best = Some((j, d));
+            }
+        }
+        best
+    }
+}
+
+/// Whether the segment `origin + t dir`, `0 <= t <= limit`, meets the box `[min, max]`.
+#[inline]
+fn slab_hits(origin: Point, dir: Vector, min: Point, max: Point, limit: Real) -> bool {
+    let mut t0: Real = 0.0;
+    let mut t1 = limit;
+    for k in 0..2 {
+        let (o, d, lo, hi) = (origin[k], dir[k], min[k], max[k]);
+        if d.abs() < 1e-300 {
+            if o < lo || o > hi {
+                return false;
+            }
+        } else {
+            let inv = 1.0 / d;
+            let (mut a, mut b) = ((lo - o) * inv, (hi - o) * inv);
+            if a > b {
+                std::mem::swap(&mut a, &mut b);
+            }
+            t0 = t0.max(a);
+            t1 = t1.min(b);
+            if t0 > t1 {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::TAU;
+
+    fn boxed() -> World {
+        World::from_obstacles(
+            &[Obstacle::Rectangle {
+                min: [5.0, -1.0],
+                max: [6.0, 1.0],
+            }],
+            &[Obstacle::Circle {
+                center: [0.0, 10.0],
+                radius: 1.0,
+            }],
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn single_rays() {
+        let w = boxed();
+        let h = w
+            .cast_ray(Point::origin(), Vector::new(1.0, 0.0), 20.0)
+            .unwrap();
+        assert!((h.range - 5.0).abs() < 1e-12 && h.obstacle == 0);
+        let h = w
+            .cast_ray(Point::origin(), Vector::new(0.0, 1.0), 20.0)
+            .unwrap();
+        assert!((h.range - 9.0).abs() < 1e-12 && h.obstacle == 1);
+        assert!(
+            w.cast_ray(Point::origin(), Vector::new(0.0, 1.0), 8.0)
+                .is_none()
+        );
+        assert!(!w.is_known(1) && w.is_known(0));
+        assert_eq!(w.contact(Point::new(4.5, 0.0), 0.6), Some(0));
+        assert_eq!(w.contact(Point::new(4.5, 0.0), 0.4), None);
+        let (j, d) = w.nearest(Point::new(0.0, 8.0)).unwrap();
+        assert!(j == 1 && (d - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn scan_agrees_with_single_rays() {
+        let w = boxed();
+        let n = 360;
+        let step = TAU / n as Real;
+        let first = -std::f64::consts::PI;
+        let dirs: Vec<Vector> = (0..n)
+            .map(|i| {
+                let a = first + i as Real * step;
+                Vector::new(a.cos(), a.sin())
+            })
+            .collect();
+        let o = Point::new(0.3, 0.2);
+        let mut out = Vec::new();
+        let fan = BeamFan {
+            first,
+            step,
+            dirs: &dirs,
+            full_circle: true,
+        };
+        w.scan(o, &fan, 15.0, &mut out);
+        for (i, d) in dirs.iter().enumerate() {
+            assert_eq!(out[i], w.cast_ray(o, *d, 15.0), "beam {i}");
+        }
+        assert!(out.iter().filter(|h| h.is_some()).count() > 20);
+    }
+}
