@@ -14,6 +14,7 @@ pub mod graph;
 pub mod path;
 mod problem;
 pub mod registry;
+pub mod sampling;
 
 pub use error::PlanError;
 pub use problem::{Plan, PlanStats, Planner, Problem, path_length};
