@@ -273,6 +273,11 @@ pub static PLANNERS: &[PlannerEntry] = &[
     PlannerEntry::of::<Dijkstra>(),
     PlannerEntry::of::<ThetaStar>(),
     PlannerEntry::of::<LazyThetaStar>(),
+    PlannerEntry::of::<crate::sampling::Rrt>(),
+    PlannerEntry::of::<crate::sampling::RrtStar>(),
+    PlannerEntry::of::<crate::sampling::RrtConnect>(),
+    PlannerEntry::of::<crate::sampling::Prm>(),
+    PlannerEntry::of::<crate::sampling::PrmStar>(),
 ];
 
 /// The registered planner names.

@@ -4,4 +4,5 @@ mod benchmarks;
 mod errors;
 mod properties;
 mod registry;
+mod sampling;
 mod support;

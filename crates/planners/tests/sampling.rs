@@ -576,16 +576,16 @@ fn rrt_rrt_connect_and_prm_solve_at_least_99_percent_of_random_solvable_maps() {
 proptest! {
     #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
 
-    /// PRM* finds a path whenever one exists (A* finds one exactly when the 4-connected
-    /// search does) on open maps with enough samples; every plan is free and seeded runs
-    /// repeat.
+    /// PRM* finds a path whenever A* does on open maps with enough samples; every plan is
+    /// free and seeded runs repeat.
     #[test]
     fn prm_star_finds_a_path_whenever_a_star_does_on_open_maps(map_seed in 0u64..1_000_000, seed in 0u64..1000) {
         let mut rng = ChaCha8Rng::seed_from_u64(map_seed);
         let (grid, a, b) = random_map(&mut rng, 25, 25, 4, 5);
-        prop_assume!(a != b && reachable(&grid, a, b));
+        prop_assume!(a != b);
         let g = grid.geometry();
         let problem = Problem::new(&grid, g.cell_center(a), g.cell_center(b));
+        prop_assume!(planners::graph::AStar::default().plan(&problem).is_ok());
         let planner = PrmStar::new(PrmStarParams { seed, nodes: 1500, ..PrmStarParams::default() }).unwrap();
         let plan = planner.plan(&problem);
         prop_assert!(plan.is_ok(), "{:?}", plan);
@@ -614,4 +614,45 @@ proptest! {
             }
         }
     }
+}
+
+#[test]
+fn registry_builds_sampling_planners_from_map_parameters() {
+    use planners::registry;
+    for name in ["rrt", "rrt-star", "rrt-connect", "prm", "prm-star"] {
+        assert!(registry::names().contains(&name), "{name} registered");
+        let planner = registry::build(name, &[("seed", "4")]).unwrap();
+        assert_eq!(planner.name(), name);
+        assert!(
+            registry::entry(name)
+                .unwrap()
+                .defaults()
+                .contains_key("record_explored")
+        );
+    }
+    // Table 2.1 as the Chapter 2 fixture states it: [planners.rrt] and [planners.prm].
+    let map = &ch2_maps()[2];
+    let checker = map.shape_checker().unwrap();
+    let mut problem = Problem::new(map.grid(), map.start().unwrap(), map.goal().unwrap());
+    problem.checker = Some(&checker);
+    for name in ["rrt", "prm"] {
+        let table = map
+            .planner_params(name)
+            .expect("fixture has Table 2.1 values");
+        let mut params: Vec<(&str, &str)> = table
+            .iter()
+            .map(|(k, v)| (k.as_str(), v.as_str()))
+            .collect();
+        params.push(("seed", "1"));
+        let planner = registry::build(name, &params).unwrap();
+        let plan = planner.plan(&problem).unwrap();
+        check_plan(&plan, &problem, &checker, name);
+    }
+    let err = registry::build("prm", &[("nodes", "0")]).unwrap_err();
+    assert!(
+        matches!(err, registry::RegistryError::Rejected { .. }),
+        "{err}"
+    );
+    let err = registry::build("rrt", &[("step", "5")]).unwrap_err();
+    assert!(err.to_string().contains("connection_distance"), "{err}");
 }

@@ -164,3 +164,47 @@ pub(crate) fn check_count(name: &'static str, value: u64, max: u64) -> Result<()
 
 /// Largest node count the `u32` node indices allow (with room for start and goal).
 pub(crate) const MAX_NODES: u64 = 4_000_000_000;
+
+macro_rules! register {
+    ($planner:ty, $params:ty, $name:literal, $summary:literal) => {
+        impl crate::registry::RegisteredPlanner for $planner {
+            const NAME: &'static str = $name;
+            const SUMMARY: &'static str = $summary;
+            type Params = $params;
+            fn from_params(params: $params) -> Result<Self, PlanError> {
+                Self::new(params)
+            }
+        }
+    };
+}
+
+register!(
+    Rrt,
+    RrtParams,
+    "rrt",
+    "RRT with goal bias: step (connection distance), iteration budget, seed"
+);
+register!(
+    RrtStar,
+    RrtStarParams,
+    "rrt-star",
+    "RRT*: rewiring radius shrinking as (log n / n)^(1/2), optional anytime improvement"
+);
+register!(
+    RrtConnect,
+    RrtConnectParams,
+    "rrt-connect",
+    "RRT-Connect: two trees grown towards each other"
+);
+register!(
+    Prm,
+    PrmParams,
+    "prm",
+    "PRM: nodes, maximum neighbour distance and count (Tables 2.1, 7.2)"
+);
+register!(
+    PrmStar,
+    PrmStarParams,
+    "prm-star",
+    "PRM*: Karaman-Frazzoli connection radius"
+);
