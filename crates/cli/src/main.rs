@@ -6,6 +6,7 @@
 
 mod exit;
 mod fis;
+mod mission;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -23,12 +24,16 @@ enum Command {
     /// Evaluate, sweep and check interval type-2 fuzzy systems.
     #[command(subcommand)]
     Fis(fis::FisCommand),
+    /// Inspect and compare missions (tasks, events, transitions) of scenario files.
+    #[command(subcommand)]
+    Mission(mission::MissionCommand),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let outcome = match cli.command {
         Command::Fis(cmd) => fis::run(cmd),
+        Command::Mission(cmd) => mission::run(cmd),
     };
     exit::finish(outcome)
 }

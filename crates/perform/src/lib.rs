@@ -53,12 +53,15 @@ mod error;
 pub mod metrics;
 pub mod mission;
 mod param;
+pub mod scenario;
 mod score;
+mod sha256;
 mod track;
 
 pub use error::PerformError;
 pub use mission::{Mission, MissionNode, Task, TaskKind, TaskSignature, Transition};
 pub use param::{Param, ParamSampler, derive_seed};
+pub use scenario::{MetricValue, Scenario};
 pub use score::{
     RollUp, RollUpWarning, RolledNode, SCORE_MAX, SCORE_MIN, Score, ScoreNode, ScoreNodeKind,
     WEIGHT_SUM_TOLERANCE, WeightPolicy,

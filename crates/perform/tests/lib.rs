@@ -4,6 +4,7 @@ mod alog;
 mod metrics;
 mod mission;
 mod param;
+mod scenario;
 mod score;
 
 /// Path of a file under the repository's `fixtures/`.

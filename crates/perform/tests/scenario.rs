@@ -1,0 +1,430 @@
+//! Scenario files: the schema, and located, specific errors for malformed ones.
+
+use perform::scenario::{FisSource, Guidance, ScoreSpec};
+use perform::{MetricValue, MissionNode, Param, PerformError, Scenario, Score, TaskKind};
+use std::path::Path;
+
+fn parse(text: &str) -> Result<Scenario, PerformError> {
+    Scenario::from_toml_str(text, Path::new("dir/scenario.toml"))
+}
+
+/// `(line, column, message)` of a scenario error.
+fn located(text: &str) -> (usize, usize, String) {
+    match parse(text) {
+        Err(PerformError::Scenario {
+            line,
+            column,
+            message,
+            path,
+        }) => {
+            assert_eq!(path, Path::new("dir/scenario.toml"));
+            (line, column, message)
+        }
+        Err(other) => panic!("expected a scenario error, got {other:?}"),
+        Ok(_) => panic!("expected an error"),
+    }
+}
+
+const SIX: &str = r#"
+name = "case-study-6"
+weight_policy = "as-given"
+
+[[groups]]
+name = "asv"
+weight = 0.5
+
+[[groups]]
+name = "auv"
+weight = 0.5
+
+[[tasks]]
+name = "transit-to-search-region"
+kind = "transit"
+platform = "asv"
+weight = 0.167
+score = { prior = 8.5 }
+
+[[tasks]]
+name = "deploy-auv"
+kind = "deploy"
+platform = "asv"
+weight = 0.167
+given = { deployed = true }
+score = { binary = "deployed" }
+
+[[tasks]]
+name = "image-object"
+kind = "image"
+platform = "auv"
+given = { image_clarity = "clear", extra = 3 }
+score = { prior = 6.3, lower = 6.0, upper = 6.6 }
+"#;
+
+#[test]
+fn a_scored_only_scenario_parses() {
+    let s = parse(SIX).unwrap();
+    assert_eq!(s.name, "case-study-6");
+    assert!(!s.is_simulated());
+    assert_eq!(s.mission.tasks().len(), 3);
+    assert_eq!(
+        s.tasks[0].group.as_deref(),
+        Some("asv"),
+        "group defaults to the platform"
+    );
+    assert_eq!(s.tasks[2].group.as_deref(), Some("auv"));
+    assert_eq!(
+        s.tasks[0].item.score,
+        Some(ScoreSpec::Prior(Score::exact(8.5).unwrap()))
+    );
+    assert_eq!(
+        s.tasks[1].item.score,
+        Some(ScoreSpec::Binary {
+            metric: "deployed".into()
+        })
+    );
+    assert_eq!(
+        s.tasks[2].item.given.get("image_clarity"),
+        Some(&MetricValue::Term("clear".into()))
+    );
+    assert_eq!(
+        s.tasks[2].item.given.get("extra"),
+        Some(&MetricValue::Number(3.0))
+    );
+    assert_eq!(s.hash.len(), 64);
+    // Sequential order when no transitions are given.
+    assert_eq!(s.mission.first_task(), Some(0));
+    assert_eq!(
+        s.mission.next(MissionNode::Task(0), "task-complete"),
+        Some(MissionNode::Task(1))
+    );
+}
+
+#[test]
+fn the_hash_changes_with_the_text() {
+    let a = parse(SIX).unwrap().hash;
+    let b = parse(&SIX.replace("8.5", "8.4")).unwrap().hash;
+    assert_ne!(a, b);
+    assert_eq!(a, parse(SIX).unwrap().hash);
+}
+
+#[test]
+fn a_simulated_scenario_parses_with_parameters() {
+    let text = r#"
+name = "tank"
+seed = 9
+instances = 3
+
+[map]
+resolution = 0.1
+size = [18.0, 12.0]
+buffer = 0.3
+vehicle_radius = 0.45
+
+[[obstacles]]
+shape = { kind = "rectangle", min = [8.0, 5.0], max = [10.0, 7.0] }
+known = false
+offset = [0.0, { range = [-1.0, 1.0] }]
+
+[vehicle]
+model = "tupps"
+start = [1.0, 6.0]
+battery = { range = [0.5, 1.0] }
+position_uncertainty = 0.02
+
+[[autonomy]]
+name = "A*"
+planner = "astar"
+params = { connectivity = 8, heuristic = "octile" }
+
+[[autonomy]]
+name = "generic"
+waypoints = [[1.0, 6.0], [9.0, 9.0], [17.0, 6.0]]
+
+[[tasks]]
+name = "transit"
+kind = "transit"
+goal = [17.0, 6.0]
+goal_tolerance = 0.3
+behaviours = ["avoid-new-obstacle"]
+score = { prior = 5.0 }
+"#;
+    let s = parse(text).unwrap();
+    assert!(s.is_simulated());
+    assert_eq!(s.seed, 9);
+    assert_eq!(s.instances, 3);
+    let map = s.map.as_ref().unwrap();
+    assert_eq!(map.geometry().width(), 180);
+    assert!(!s.obstacles[0].known);
+    assert_eq!(
+        s.obstacles[0].offset[1],
+        Param::Range {
+            min: -1.0,
+            max: 1.0
+        }
+    );
+    assert_eq!(s.vehicle.battery, Param::Range { min: 0.5, max: 1.0 });
+    match &s.autonomies[0].guidance {
+        Guidance::Planner { planner, params } => {
+            assert_eq!(planner, "astar");
+            assert_eq!(params.get("connectivity").map(String::as_str), Some("8"));
+            assert_eq!(params.get("heuristic").map(String::as_str), Some("octile"));
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(matches!(
+        s.autonomies[1].guidance,
+        Guidance::Scripted { .. }
+    ));
+    assert_eq!(s.tasks[0].geometry.goal_tolerance, 0.3);
+    assert_eq!(s.mission.tasks()[0].kind, TaskKind::Transit);
+}
+
+#[test]
+fn transitions_carry_run_triggers() {
+    let text = r#"
+name = "t"
+[[tasks]]
+name = "survey"
+kind = "survey"
+[[tasks]]
+name = "home"
+kind = "transit"
+[[transitions]]
+from = "start"
+event = "launch"
+to = "survey"
+[[transitions]]
+from = "survey"
+event = "finish-survey"
+to = "home"
+[[transitions]]
+from = "survey"
+event = "detect-battery-charge-warning"
+to = "home"
+on = "battery-warning"
+[[transitions]]
+from = "home"
+event = "arrive-recovery-point"
+to = "end"
+"#;
+    let s = parse(text).unwrap();
+    let on: Vec<(&str, &str)> = s
+        .triggers
+        .iter()
+        .map(|t| (t.event.as_str(), t.on.as_str()))
+        .collect();
+    assert_eq!(on[1], ("finish-survey", "task-complete"));
+    assert_eq!(on[2], ("detect-battery-charge-warning", "battery-warning"));
+    let dup = text.replace("on = \"battery-warning\"", "");
+    let (line, _, msg) = located(&dup);
+    assert_eq!(line, 17, "{msg}");
+    assert!(
+        msg.contains("already has a transition on run event \"task-complete\""),
+        "{msg}"
+    );
+}
+
+#[test]
+fn syntax_errors_and_unknown_keys_are_located() {
+    let (line, col, msg) =
+        located("name = \"x\"\n[[tasks]]\nname = \"a\"\nkind = \"transit\"\nspeeed = 3\n");
+    assert_eq!((line, col), (5, 1), "{msg}");
+    assert!(msg.contains("unknown field `speeed`"), "{msg}");
+    let (line, _, msg) = located("name = \"x\"\nseed = \"one\"\n");
+    assert_eq!(line, 2, "{msg}");
+    let (line, _, msg) = located("name = \"x\"\n[[tasks]\n");
+    assert_eq!(line, 2, "{msg}");
+    let (_, _, msg) = located("name = \"x\"\n");
+    assert!(msg.contains("at least one [[tasks]]"), "{msg}");
+}
+
+#[test]
+fn negative_weights_are_located_errors() {
+    let text = SIX.replace(
+        "weight = 0.167\nscore = { prior = 8.5 }",
+        "weight = -0.167\nscore = { prior = 8.5 }",
+    );
+    let (line, col, msg) = located(&text);
+    assert_eq!((line, col), (17, 10), "{msg}");
+    assert!(
+        msg.contains("weight must be a finite number >= 0, got -0.167"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn mixed_weights_name_the_unweighted_sibling() {
+    // image-object (auv) is alone in its group, so fine; remove one asv weight.
+    let text = SIX.replacen("weight = 0.167\ngiven", "given", 1);
+    let (line, _, msg) = located(&text);
+    assert_eq!(line, 21, "{msg}");
+    assert!(
+        msg.contains("\"deploy-auv\" has no weight but its siblings in group \"asv\" do"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn unknown_names_list_the_known_ones() {
+    let text = SIX.replace("platform = \"auv\"", "group = \"uav\"");
+    let (_, _, msg) = located(&text);
+    assert!(
+        msg.contains("unknown group \"uav\"; known: asv, auv"),
+        "{msg}"
+    );
+
+    let text =
+        format!("{SIX}\n[[transitions]]\nfrom = \"start\"\nevent = \"launch\"\nto = \"transit\"\n");
+    let (line, _, msg) = located(&text);
+    assert_eq!(line, 35, "{msg}");
+    assert!(
+        msg.contains(
+            "unknown task in transition `to` \"transit\"; known: transit-to-search-region"
+        ),
+        "{msg}"
+    );
+
+    let text = SIX.replace(
+        "score = { binary = \"deployed\" }",
+        "score = { binary = \"launched\" }",
+    );
+    let (_, _, msg) = located(&text);
+    assert!(
+        msg.contains("\"launched\" must be \"completed\" or a boolean given value"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn fuzzy_scores_bind_inputs_to_known_metrics() {
+    let dir = std::env::temp_dir().join(format!("perform-scenario-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("sys.toml"), "name = \"placeholder\"\n").unwrap();
+    let text = r#"
+name = "f"
+[[tasks]]
+name = "transit"
+kind = "transit"
+score = { fis = "sys.toml", inputs = { distance = "total_distance", cpa = "cpa" } }
+"#;
+    let path = dir.join("s.toml");
+    let s = Scenario::from_toml_str(text, &path).unwrap();
+    match &s.tasks[0].item.score {
+        Some(ScoreSpec::Fuzzy {
+            source,
+            inputs,
+            output,
+        }) => {
+            assert_eq!(source, &FisSource::File(dir.join("sys.toml")));
+            assert_eq!(inputs.len(), 2);
+            assert!(output.is_none());
+        }
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(s.referenced_files, vec![dir.join("sys.toml")]);
+
+    let bad = text.replace("\"cpa\" }", "\"closest\" }");
+    match Scenario::from_toml_str(&bad, &path) {
+        Err(PerformError::Scenario { line, message, .. }) => {
+            assert_eq!(line, 6);
+            assert!(
+                message.contains("unknown metric \"closest\"; known: total_distance"),
+                "{message}"
+            );
+        }
+        other => panic!("{other:?}"),
+    }
+    let missing = text.replace("sys.toml", "nope.toml");
+    let e = Scenario::from_toml_str(&missing, &path)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("nope.toml not found"), "{e}");
+    let both = text.replace("score = { fis", "score = { prior = 3.0, fis");
+    let e = Scenario::from_toml_str(&both, &path)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("exactly one of"), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn nested_subtasks_and_given_values_inherit() {
+    let text = r#"
+name = "search"
+[[tasks]]
+name = "search-region"
+kind = "search"
+given = { detection_location_error = 2.0 }
+[[tasks.subtasks]]
+name = "accuracy"
+weight = 0.5
+  [[tasks.subtasks.subtasks]]
+  name = "location"
+  score = { prior = 7.0 }
+  [[tasks.subtasks.subtasks]]
+  name = "false-positives"
+  given = { ok = true }
+  score = { binary = "ok" }
+[[tasks.subtasks]]
+name = "time"
+weight = 0.5
+score = { prior = 8.0 }
+"#;
+    let s = parse(text).unwrap();
+    let item = &s.tasks[0].item;
+    assert!(item.score.is_none());
+    assert_eq!(item.subtasks.len(), 2);
+    assert_eq!(item.subtasks[0].subtasks.len(), 2);
+    assert_eq!(item.subtasks[0].weight, Some(0.5));
+    let bad = text.replace(
+        "weight = 0.5\nscore = { prior = 8.0 }",
+        "score = { prior = 8.0 }",
+    );
+    let (line, _, msg) = located(&bad);
+    assert_eq!(line, 18, "{msg}");
+    assert!(msg.contains("subtask \"time\" has no weight"), "{msg}");
+}
+
+#[test]
+fn simulated_tasks_need_their_geometry() {
+    let text = r#"
+name = "s"
+[map]
+size = [10.0, 10.0]
+[vehicle]
+start = [1.0, 1.0]
+[[autonomy]]
+name = "A*"
+planner = "astar"
+[[tasks]]
+name = "go"
+kind = "transit"
+"#;
+    let (line, _, msg) = located(text);
+    assert_eq!(line, 11, "{msg}");
+    assert!(
+        msg.contains("a transit needs `goal` or `waypoints`"),
+        "{msg}"
+    );
+    let survey = text.replace(
+        "kind = \"transit\"",
+        "kind = \"survey\"\nsurvey = { origin = [1, 1], size = [5, 5], spacing = 0 }",
+    );
+    let (line, _, msg) = located(&survey);
+    assert_eq!(line, 13, "{msg}");
+    assert!(msg.contains("survey spacing must be > 0 m"), "{msg}");
+    let map_err = text.replace("size = [10.0, 10.0]", "size = [10.0, 10.0]\nbuffer = -1.0");
+    let (line, _, msg) = located(&map_err);
+    assert_eq!(line, 3, "{msg}");
+    assert!(msg.contains("in [map]: buffer"), "{msg}");
+    let both = text.replace(
+        "planner = \"astar\"",
+        "planner = \"astar\"\nwaypoints = [[1.0, 1.0]]",
+    );
+    let (_, _, msg) = located(&both);
+    assert!(msg.contains("either `planner` or `waypoints`"), "{msg}");
+    let battery = text.replace("start = [1.0, 1.0]", "start = [1.0, 1.0]\nbattery = 1.5");
+    let (line, _, msg) = located(&battery);
+    assert_eq!(line, 7, "{msg}");
+    assert!(msg.contains("fraction in [0, 1]"), "{msg}");
+}
