@@ -39,12 +39,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut checksum = 0.0;
     let mut count = 0u64;
     let start = Instant::now();
-    while start.elapsed() < Duration::from_secs_f64(seconds) {
+    // At least one pass over the inputs (SECONDS = 0 gives exactly 1000 evaluations, handy
+    // under callgrind).
+    loop {
         for x in &xs {
             let e = system.evaluate_into(std::hint::black_box(x), &mut scratch)?;
             checksum += e.outputs()[0].map_or(0.0, |y| y.crisp);
         }
         count += xs.len() as u64;
+        if start.elapsed() >= Duration::from_secs_f64(seconds) {
+            break;
+        }
     }
     let rate = count as f64 / start.elapsed().as_secs_f64();
     let first: Vec<String> = xs[..5]

@@ -20,8 +20,90 @@ fn count_le(x: &[f64], c: f64) -> usize {
     x.partition_point(|&xi| xi <= c)
 }
 
-/// Centroid with the first `k` points weighted by `a` and the rest by `b`.
+/// The points with positive upper membership, as sub-slices (outside them lower = upper = 0
+/// and the points carry no weight in any centroid).
 #[inline]
+fn trim<'a>(
+    x: &'a [f64],
+    lower: &'a [f64],
+    upper: &'a [f64],
+) -> Option<(&'a [f64], &'a [f64], &'a [f64])> {
+    let (first, last) = support(upper)?;
+    Some((&x[first..=last], &lower[first..=last], &upper[first..=last]))
+}
+
+/// Karnik-Mendel (Karnik & Mendel 2001). Allocates a prefix-sum buffer; see
+/// [`karnik_mendel_in`] for the allocation-free form.
+pub fn karnik_mendel(x: &[f64], lower: &[f64], upper: &[f64]) -> Option<(f64, f64)> {
+    karnik_mendel_in(x, lower, upper, &mut Vec::new())
+}
+
+/// Karnik-Mendel with a caller-provided buffer (grown to 4 (N + 1) values if shorter).
+///
+/// The iteration is the classic one: start from the centroid of (lower + upper) / 2, put the
+/// switch point where the centroid lies, recompute, stop when the switch point repeats. Each
+/// centroid is read from prefix sums built in one pass, so every iteration costs O(log N)
+/// and no stale sum can carry over between iterations (a popular C implementation forgets to
+/// reset its sums).
+pub fn karnik_mendel_in(
+    x: &[f64],
+    lower: &[f64],
+    upper: &[f64],
+    buf: &mut Vec<f64>,
+) -> Option<(f64, f64)> {
+    let (x, lower, upper) = trim(x, lower, upper)?;
+    let n = x.len();
+    if buf.len() < 4 * (n + 1) {
+        buf.resize(4 * (n + 1), 0.0);
+    }
+    // Interleaved prefix sums over the first k points: [sum u, sum x u, sum l, sum x l].
+    let p = &mut buf[..4 * (n + 1)];
+    let (mut su, mut sxu, mut sl, mut sxl) = (0.0, 0.0, 0.0, 0.0);
+    p[..4].fill(0.0);
+    for i in 0..n {
+        su += upper[i];
+        sxu += x[i] * upper[i];
+        sl += lower[i];
+        sxl += x[i] * lower[i];
+        p[4 * i + 4..4 * i + 8].copy_from_slice(&[su, sxu, sl, sxl]);
+    }
+    let p = &*p;
+    let pu = |k: usize| p[4 * k];
+    let pxu = |k: usize| p[4 * k + 1];
+    let pl = |k: usize| p[4 * k + 2];
+    let pxl = |k: usize| p[4 * k + 3];
+    let (tu, txu, tl, txl) = (su, sxu, sl, sxl);
+    let c0 = (txu + txl) / (tu + tl);
+    // cL: the first k points take upper. k >= 1 keeps the denominator positive (point 0 has
+    // upper > 0 after trimming).
+    let left = |k: usize| (pxu(k) + (txl - pxl(k))) / (pu(k) + (tl - pl(k)));
+    let mut k = count_le(x, c0).max(1);
+    let mut cl = left(k);
+    for _ in 0..=n {
+        let k2 = count_le(x, cl).max(1);
+        if k2 == k {
+            break;
+        }
+        k = k2;
+        cl = left(k);
+    }
+    // cR: the first k points take lower; k <= n - 1 keeps the last point (upper > 0) upper.
+    let right = |k: usize| (pxl(k) + (txu - pxu(k))) / (pl(k) + (tu - pu(k)));
+    let mut k = count_le(x, c0).min(n - 1);
+    let mut cr = right(k);
+    for _ in 0..=n {
+        let k2 = count_le(x, cr).min(n - 1);
+        if k2 == k {
+            break;
+        }
+        k = k2;
+        cr = right(k);
+    }
+    Some((cl, cr))
+}
+
+/// Centroid with the first `k` points weighted by `a` and the rest by `b`.
+#[cfg(test)]
 fn switched(x: &[f64], a: &[f64], b: &[f64], k: usize) -> f64 {
     let mut num = 0.0;
     let mut den = 0.0;
@@ -36,50 +118,13 @@ fn switched(x: &[f64], a: &[f64], b: &[f64], k: usize) -> f64 {
     num / den
 }
 
-/// Karnik-Mendel (Karnik & Mendel 2001). Each iteration recomputes both sums from scratch
-/// (a popular C implementation forgets to reset them).
-pub fn karnik_mendel(x: &[f64], lower: &[f64], upper: &[f64]) -> Option<(f64, f64)> {
-    let (first, last) = support(upper)?;
-    let n = x.len();
-    let mut num = 0.0;
-    let mut den = 0.0;
-    for i in 0..n {
-        let t = 0.5 * (lower[i] + upper[i]);
-        num += x[i] * t;
-        den += t;
-    }
-    let c0 = num / den;
-    // cL: upper on the left. Keep point `first` on the left so the denominator stays > 0.
-    let mut k = count_le(x, c0).clamp(first + 1, n);
-    let mut cl = switched(x, upper, lower, k);
-    for _ in 0..=n {
-        let k2 = count_le(x, cl).clamp(first + 1, n);
-        if k2 == k {
-            break;
-        }
-        k = k2;
-        cl = switched(x, upper, lower, k);
-    }
-    // cR: lower on the left, upper on the right; keep point `last` on the right.
-    let mut k = count_le(x, c0).min(last);
-    let mut cr = switched(x, lower, upper, k);
-    for _ in 0..=n {
-        let k2 = count_le(x, cr).min(last);
-        if k2 == k {
-            break;
-        }
-        k = k2;
-        cr = switched(x, lower, upper, k);
-    }
-    Some((cl, cr))
-}
-
 /// Enhanced Karnik-Mendel (Wu & Mendel 2009): starts at k = N/2.4 (cL) and N/1.7 (cR) and
 /// updates the sums incrementally over the points whose weight switches. One index
 /// convention (counts) throughout; pyit2fls mixes two and is off by up to 0.58.
 pub fn enhanced_karnik_mendel(x: &[f64], lower: &[f64], upper: &[f64]) -> Option<(f64, f64)> {
-    let (first, last) = support(upper)?;
+    let (x, lower, upper) = trim(x, lower, upper)?;
     let n = x.len();
+    let (first, last) = (0, n - 1);
     // cL.
     let mut k = ((n as f64 / 2.4).round() as usize).clamp(first + 1, n);
     let mut a = 0.0;
@@ -149,7 +194,7 @@ pub fn enhanced_karnik_mendel(x: &[f64], lower: &[f64], upper: &[f64]) -> Option
 /// EIASC (Wu & Nie 2011): starts from the all-lower centroid and switches one point at a
 /// time from the end until the stop condition holds.
 pub fn eiasc(x: &[f64], lower: &[f64], upper: &[f64]) -> Option<(f64, f64)> {
-    support(upper)?;
+    let (x, lower, upper) = trim(x, lower, upper)?;
     let n = x.len();
     let mut a0 = 0.0;
     let mut b0 = 0.0;
@@ -194,7 +239,7 @@ pub fn eiasc(x: &[f64], lower: &[f64], upper: &[f64]) -> Option<(f64, f64)> {
 
 /// Nie-Tan (Nie & Tan 2008): the centroid of the average of lower and upper.
 pub fn nie_tan(x: &[f64], lower: &[f64], upper: &[f64]) -> Option<f64> {
-    support(upper)?;
+    let (x, lower, upper) = trim(x, lower, upper)?;
     let mut num = 0.0;
     let mut den = 0.0;
     for i in 0..x.len() {
@@ -378,6 +423,21 @@ mod tests {
         for r in [karnik_mendel, enhanced_karnik_mendel, eiasc, exhaustive] {
             assert_eq!(r(&x, &l, &u), Some((2.0, 2.0)));
         }
+    }
+
+    #[test]
+    fn km_fixed_point_is_a_switched_centroid() {
+        let x = [0.0, 1.0, 2.0, 3.0, 4.0];
+        let l = [0.1, 0.2, 0.0, 0.3, 0.0];
+        let u = [0.5, 0.9, 0.4, 0.8, 0.2];
+        let (cl, cr) = karnik_mendel(&x, &l, &u).unwrap();
+        let best_l = (0..=5)
+            .map(|k| switched(&x, &u, &l, k))
+            .fold(f64::INFINITY, f64::min);
+        let best_r = (0..=5)
+            .map(|k| switched(&x, &l, &u, k))
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert!((cl - best_l).abs() < 1e-12 && (cr - best_r).abs() < 1e-12);
     }
 
     #[test]

@@ -116,6 +116,7 @@ pub struct Scratch {
     bp: Vec<f64>,
     bp2: Vec<f64>,
     segments: Vec<Segment>,
+    prefix: Vec<f64>,
     keep_aggregated: bool,
     eval: Evaluation,
 }
@@ -587,6 +588,7 @@ impl System {
             } else {
                 0
             }),
+            prefix: Vec::with_capacity(4 * (n + 1)),
             keep_aggregated: false,
             eval: Evaluation {
                 outputs: vec![None; self.outputs.len()],
@@ -798,7 +800,9 @@ impl System {
             return None;
         }
         let (cl, cr) = match o.type_reduction {
-            TypeReduction::Km => reduce::karnik_mendel(&s.xs, &s.lower, &s.upper)?,
+            TypeReduction::Km => {
+                reduce::karnik_mendel_in(&s.xs, &s.lower, &s.upper, &mut s.prefix)?
+            }
             TypeReduction::Ekm => reduce::enhanced_karnik_mendel(&s.xs, &s.lower, &s.upper)?,
             TypeReduction::Eiasc => reduce::eiasc(&s.xs, &s.lower, &s.upper)?,
             TypeReduction::NieTan => {
@@ -998,25 +1002,35 @@ impl System {
 /// dst[i] = agg(dst[i], imp(f, src[i])), specialised per operator pair.
 #[inline]
 fn accumulate(dst: &mut [f64], src: &[f64], f: f64, imp: Implication, agg: Aggregation) {
+    // Plain comparisons rather than f64::min/max: the values are never NaN here, and this
+    // compiles to single min/max instructions.
+    #[inline(always)]
+    fn mn(a: f64, b: f64) -> f64 {
+        if a < b { a } else { b }
+    }
+    #[inline(always)]
+    fn mx(a: f64, b: f64) -> f64 {
+        if a > b { a } else { b }
+    }
     match (imp, agg) {
         (Implication::Min, Aggregation::Max) => {
             for (d, &m) in dst.iter_mut().zip(src) {
-                *d = d.max(m.min(f));
+                *d = mx(*d, mn(m, f));
             }
         }
         (Implication::Product, Aggregation::Max) => {
             for (d, &m) in dst.iter_mut().zip(src) {
-                *d = d.max(m * f);
+                *d = mx(*d, m * f);
             }
         }
         (Implication::Min, Aggregation::BoundedSum) => {
             for (d, &m) in dst.iter_mut().zip(src) {
-                *d = (*d + m.min(f)).min(1.0);
+                *d = mn(*d + mn(m, f), 1.0);
             }
         }
         (Implication::Product, Aggregation::BoundedSum) => {
             for (d, &m) in dst.iter_mut().zip(src) {
-                *d = (*d + m * f).min(1.0);
+                *d = mn(*d + m * f, 1.0);
             }
         }
     }
