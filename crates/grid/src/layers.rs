@@ -83,7 +83,9 @@ impl LayeredGrid {
         check_radius("inflation radius", inflation)?;
         let g = *static_layer.geometry();
         let res = g.resolution();
-        let reach = (inflation / res).ceil() as i32 + 1;
+        // No offset beyond the grid's extent can matter: cap the reach there.
+        let extent = (g.width() + g.height()) as Real;
+        let reach = (inflation / res).ceil().min(extent) as i32 + 1;
         let mut footprint = Vec::new();
         for dy in -reach..=reach {
             for dx in -reach..=reach {

@@ -134,7 +134,9 @@ impl OccupancyGrid {
         let g = *self.geometry();
         let res = g.resolution();
         // Offsets whose centre is within `radius` of the unit cell square around (0, 0).
-        let reach = (radius / res).ceil() as i32 + 1;
+        // No offset beyond the grid's extent can matter: cap the reach there.
+        let extent = (g.width() + g.height()) as Real;
+        let reach = (radius / res).ceil().min(extent) as i32 + 1;
         let mut stencil = Vec::new();
         for dy in -reach..=reach {
             for dx in -reach..=reach {

@@ -230,63 +230,102 @@ pub fn from_image_bytes(bytes: &[u8], meta: &RosMapMeta) -> Result<OccupancyGrid
         .map_err(|e| decode_err(e.to_string()))?;
     // Check the size before decoding pixels.
     let geometry = GridGeometry::new(meta.origin, meta.resolution, w, h)?;
+    // The decoder's default limits (512 MiB) bound memory for hostile headers.
     let img = image::ImageReader::new(std::io::Cursor::new(bytes))
         .with_guessed_format()
         .map_err(|e| decode_err(e.to_string()))?
         .decode()
-        .map_err(|e| decode_err(e.to_string()))?
-        .to_rgba16();
+        .map_err(|e| decode_err(e.to_string()))?;
+    if (img.width(), img.height()) != (w, h) {
+        return Err(decode_err(format!(
+            "decoded {} x {} pixels, header said {w} x {h}",
+            img.width(),
+            img.height()
+        )));
+    }
     let n = geometry.len();
     let mut states = vec![CellState::Free; n];
     let mut costs = vec![0u8; n];
     let span = meta.occupied_thresh - meta.free_thresh;
-    for (px, py, pixel) in img.enumerate_pixels() {
-        let [r, g, b, a] = pixel.0;
-        let shade = (r as Real + g as Real + b as Real) / (3.0 * 65535.0);
-        let occ = if meta.negate { shade } else { 1.0 - shade };
-        let opaque = a == u16::MAX;
-        let (state, cost) = match meta.mode {
-            RosMode::Trinary => {
-                if occ > meta.occupied_thresh {
-                    (CellState::Occupied, 0)
-                } else if occ < meta.free_thresh {
-                    (CellState::Free, 0)
-                } else {
-                    (CellState::Unknown, 0)
-                }
-            }
-            RosMode::Scale => {
-                if !opaque {
-                    (CellState::Unknown, 0)
-                } else if occ > meta.occupied_thresh {
-                    (CellState::Occupied, 0)
-                } else if occ < meta.free_thresh {
-                    (CellState::Free, 0)
-                } else {
-                    let v = (100.0 * (occ - meta.free_thresh) / span).round();
-                    if v >= 100.0 {
+    // Shade in [0, 1] (mean of the colour channels) and opacity of pixel (px, py), without
+    // converting the whole image to a wider format first.
+    let pixel: Box<dyn Fn(u32, u32) -> (Real, bool)> = match &img {
+        image::DynamicImage::ImageLuma8(b) => {
+            Box::new(move |x, y| (b.get_pixel(x, y).0[0] as Real / 255.0, true))
+        }
+        image::DynamicImage::ImageLumaA8(b) => Box::new(move |x, y| {
+            let [l, a] = b.get_pixel(x, y).0;
+            (l as Real / 255.0, a == u8::MAX)
+        }),
+        image::DynamicImage::ImageRgb8(b) => Box::new(move |x, y| {
+            let [r, g, bl] = b.get_pixel(x, y).0;
+            ((r as Real + g as Real + bl as Real) / (3.0 * 255.0), true)
+        }),
+        image::DynamicImage::ImageRgba8(b) => Box::new(move |x, y| {
+            let [r, g, bl, a] = b.get_pixel(x, y).0;
+            (
+                (r as Real + g as Real + bl as Real) / (3.0 * 255.0),
+                a == u8::MAX,
+            )
+        }),
+        other => {
+            let wide = other.to_rgba16();
+            Box::new(move |x, y| {
+                let [r, g, bl, a] = wide.get_pixel(x, y).0;
+                (
+                    (r as Real + g as Real + bl as Real) / (3.0 * 65535.0),
+                    a == u16::MAX,
+                )
+            })
+        }
+    };
+    for py in 0..h {
+        for px in 0..w {
+            let (shade, opaque) = pixel(px, py);
+            let occ = if meta.negate { shade } else { 1.0 - shade };
+            let (state, cost) = match meta.mode {
+                RosMode::Trinary => {
+                    if occ > meta.occupied_thresh {
                         (CellState::Occupied, 0)
+                    } else if occ < meta.free_thresh {
+                        (CellState::Free, 0)
                     } else {
-                        (CellState::Free, v as u8)
+                        (CellState::Unknown, 0)
                     }
                 }
-            }
-            RosMode::Raw => {
-                let v = (255.0 * shade).round();
-                if v == 0.0 {
-                    (CellState::Free, 0)
-                } else if v == 100.0 {
-                    (CellState::Occupied, 0)
-                } else if v < 100.0 {
-                    (CellState::Free, v as u8)
-                } else {
-                    (CellState::Unknown, 0)
+                RosMode::Scale => {
+                    if !opaque {
+                        (CellState::Unknown, 0)
+                    } else if occ > meta.occupied_thresh {
+                        (CellState::Occupied, 0)
+                    } else if occ < meta.free_thresh {
+                        (CellState::Free, 0)
+                    } else {
+                        let v = (100.0 * (occ - meta.free_thresh) / span).round();
+                        if v >= 100.0 {
+                            (CellState::Occupied, 0)
+                        } else {
+                            (CellState::Free, v as u8)
+                        }
+                    }
                 }
-            }
-        };
-        let i = (h - 1 - py) as usize * w as usize + px as usize;
-        states[i] = state;
-        costs[i] = cost;
+                RosMode::Raw => {
+                    let v = (255.0 * shade).round();
+                    if v == 0.0 {
+                        (CellState::Free, 0)
+                    } else if v == 100.0 {
+                        (CellState::Occupied, 0)
+                    } else if v < 100.0 {
+                        (CellState::Free, v as u8)
+                    } else {
+                        (CellState::Unknown, 0)
+                    }
+                }
+            };
+            let i = (h - 1 - py) as usize * w as usize + px as usize;
+            states[i] = state;
+            costs[i] = cost;
+        }
     }
     OccupancyGrid::from_states(geometry, states, Some(costs))
 }
