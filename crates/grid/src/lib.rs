@@ -2,7 +2,12 @@
 //!
 //! The principal types are [`GridGeometry`] (resolution, origin, size and the world <-> cell
 //! conversions), [`OccupancyGrid`] (a [`CellState`] and a `u8` cost per cell), [`Obstacle`]
-//! (obstacles as exact parry2d shapes) and the [`CollisionChecker`] trait that planners query.
+//! (obstacles as exact parry2d shapes), [`Map`] (the world model: the inflated planning grid
+//! with its true obstacles, buffer, vehicle radius, start, goal and planner parameters) and
+//! the [`CollisionChecker`] trait that planners query, implemented exactly by
+//! [`OccupancyGrid`] (cells as closed squares) and by [`ShapeChecker`] (inflated shapes).
+//! [`DistanceField`] is the exact Euclidean distance transform; [`LayeredGrid`] combines a
+//! static and a dynamic layer for replanning; [`svg::SvgMap`] draws it all.
 //!
 //! # Frame and conventions
 //!
@@ -26,6 +31,15 @@
 //! - **Float type**: [`Real`] = `f64` everywhere, with the nalgebra that parry re-exports
 //!   ([`na`]).
 //!
+//! # Closed sets and the corner rule
+//!
+//! Obstacles, blocked cells and inflated obstacles are closed: touching is collision. So a
+//! segment through the single point where two blocked cells (or two inflated shapes) touch
+//! is blocked, everywhere: in [`OccupancyGrid::line_of_sight`], in the exact checkers, and in
+//! the planners' no-corner-cutting neighbours. See [`los`] for the grid rule and
+//! [`raster`] for inflation (a cell is blocked iff its centre is within buffer + radius of
+//! a shape).
+//!
 //! # Example
 //!
 //! ```
@@ -39,8 +53,35 @@
 //! assert_eq!(grid.geometry().cell_center(cell), Point::new(49.0, 99.0));
 //! grid.set_state(cell, CellState::Occupied);
 //! assert!(!grid.is_free(cell));
+//!
+//! // A map from TOML: one rectangle with a 2 m buffer, checked exactly and on the grid.
+//! let map = grid::Map::from_toml_str(
+//!     "width = 20\nheight = 10\norigin = [-0.5, -0.5]\nbuffer = 2.0\n\
+//!      [[obstacles]]\nkind = \"rectangle\"\nmin = [8.0, 0.0]\nmax = [10.0, 5.0]\n",
+//!     "inline.toml",
+//! )?;
+//! use grid::CollisionChecker;
+//! let checker = map.shape_checker().unwrap();
+//! let (a, b) = (Point::new(2.0, 2.0), Point::new(16.0, 2.0));
+//! assert!(!checker.segment_free(a, b) && !map.grid().segment_free(a, b));
+//! let over = Point::new(9.0, 7.5); // 2.5 m north of the rectangle: clear of the buffer
+//! assert!(checker.segment_free(Point::new(2.0, 7.5), over));
+//! let field = grid::DistanceField::new(map.base_grid());
+//! assert_eq!(field.distance(Cell::new(9, 9)), Some(4.0)); // centre (9, 9) to (9, 5)
 //! # Ok::<(), grid::GridError>(())
 //! ```
+//!
+//! # Features
+//!
+//! - Loaders: Moving AI `.map` / `.scen` ([`movingai`]), ROS `map.yaml` + PGM/PNG ([`ros`],
+//!   also saving), map TOML and ASCII art ([`Map`]); every failure a located, typed
+//!   [`GridError`], never a panic.
+//! - Exact geometry: supercover line of sight ([`los`]), closed-form shape queries with exact
+//!   orientation predicates, true Minkowski inflation ([`raster`]).
+//! - Exact Euclidean distance transform in linear time (Felzenszwalb-Huttenlocher 2012) with
+//!   nearest obstacle, direction, bilinear sampling, gradient and path clearance.
+//! - Static + dynamic layers with revisions and change sets ([`layers`]).
+//! - Deterministic SVG figures ([`svg`]).
 #![deny(missing_docs)]
 
 mod checker;

@@ -143,6 +143,42 @@ pub(crate) fn point_segment_distance(p: Point, a: Point, b: Point) -> Real {
     (ap - ab * t).norm()
 }
 
+/// Squared Euclidean distance from `p` to the closed segment `ab`.
+#[inline]
+pub(crate) fn point_segment_distance_squared(p: Point, a: Point, b: Point) -> Real {
+    let ab = b - a;
+    let ap = p - a;
+    let len2 = ab.norm_squared();
+    let t = if len2 > 0.0 {
+        (ap.dot(&ab) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (ap - ab * t).norm_squared()
+}
+
+/// Whether `p` lies inside the closed ring (a simple polygon) or on it, by the winding
+/// number with exact orientation tests.
+pub(crate) fn ring_contains(ring: &[Point], p: Point) -> bool {
+    let n = ring.len();
+    let mut winding = 0i32;
+    for i in 0..n {
+        let (a, b) = (ring[i], ring[(i + 1) % n]);
+        let o = orient(a, b, p);
+        if o == Ordering::Equal && in_box(a, b, p) {
+            return true;
+        }
+        if a.y <= p.y {
+            if b.y > p.y && o == Ordering::Greater {
+                winding += 1;
+            }
+        } else if b.y <= p.y && o == Ordering::Less {
+            winding -= 1;
+        }
+    }
+    winding != 0
+}
+
 /// Distance between the closed segments `ab` and `cd` (0 when they meet, exactly).
 pub(crate) fn segment_segment_distance(a: Point, b: Point, c: Point, d: Point) -> Real {
     if segments_intersect(a, b, c, d) {

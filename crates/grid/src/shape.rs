@@ -8,7 +8,8 @@
 //! GJK tolerance), accurate to a few ulps.
 
 use crate::predicates::{
-    convex_contains, point_segment_distance, segment_meets_convex, segment_segment_distance,
+    convex_contains, point_segment_distance, point_segment_distance_squared, ring_contains,
+    segment_meets_convex, segment_segment_distance,
 };
 use crate::{GridError, Obstacle, Point, Real, Vector, na, parry};
 
@@ -188,7 +189,7 @@ impl Solid {
             }
             Solid::Disc { center, radius } => (p - center).norm_squared() <= radius * radius,
             Solid::Convex { vertices } => convex_contains(vertices, p),
-            Solid::Polygon { triangles, .. } => triangles.iter().any(|t| convex_contains(t, p)),
+            Solid::Polygon { ring, .. } => ring_contains(ring, p),
         }
     }
 
@@ -208,8 +209,8 @@ impl Solid {
                     ring_distance(vertices, p)
                 }
             }
-            Solid::Polygon { triangles, ring } => {
-                if triangles.iter().any(|t| convex_contains(t, p)) {
+            Solid::Polygon { ring, .. } => {
+                if ring_contains(ring, p) {
                     0.0
                 } else {
                     ring_distance(ring, p)
@@ -267,12 +268,25 @@ impl Solid {
 
     /// Whether `p` is within `radius` of the closed solid (closed: distance <= radius).
     /// Exact containment decides when `radius` is 0.
-    #[inline]
     pub(crate) fn point_within(&self, p: Point, radius: Real) -> bool {
         if radius == 0.0 {
-            self.contains(p)
-        } else {
-            self.distance_to_point(p) <= radius
+            return self.contains(p);
+        }
+        let r2 = radius * radius;
+        let near_ring = |ring: &[Point]| {
+            let n = ring.len();
+            (0..n).any(|i| point_segment_distance_squared(p, ring[i], ring[(i + 1) % n]) <= r2)
+        };
+        match self {
+            Solid::Aabb { min, max } => {
+                let dx = (min.x - p.x).max(p.x - max.x).max(0.0);
+                let dy = (min.y - p.y).max(p.y - max.y).max(0.0);
+                dx * dx + dy * dy <= r2
+            }
+            Solid::Disc { .. } => self.distance_to_point(p) <= radius,
+            Solid::Convex { vertices } => near_ring(vertices) || convex_contains(vertices, p),
+            // Near the boundary or inside it: the winding number needs no triangles.
+            Solid::Polygon { ring, .. } => near_ring(ring) || ring_contains(ring, p),
         }
     }
 
@@ -292,4 +306,41 @@ fn ring_distance(ring: &[Point], p: Point) -> Real {
     (0..n)
         .map(|i| point_segment_distance(p, ring[i], ring[(i + 1) % n]))
         .fold(Real::INFINITY, Real::min)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn winding_containment_equals_the_triangulation() {
+        // A U with a notch, on a quarter lattice: vertices, edges and interior all hit.
+        let u = Obstacle::Polygon {
+            points: vec![
+                [0.0, 0.0],
+                [6.0, 0.0],
+                [6.0, 5.0],
+                [4.0, 5.0],
+                [4.0, 2.0],
+                [2.0, 2.0],
+                [2.0, 5.0],
+                [0.0, 5.0],
+            ],
+        };
+        let Solid::Polygon { triangles, ring } = Solid::from_obstacle(&u).unwrap() else {
+            panic!("a polygon")
+        };
+        let mut inside = 0;
+        for i in -4..=28 {
+            for j in -4..=24 {
+                let p = Point::new(i as Real / 4.0, j as Real / 4.0);
+                let by_triangles = triangles.iter().any(|t| convex_contains(t, p));
+                assert_eq!(ring_contains(&ring, p), by_triangles, "{p:?}");
+                inside += by_triangles as usize;
+            }
+        }
+        // 25 x 21 lattice points in the bounding box [0, 6] x [0, 5], less the open notch
+        // (2, 4) x (2, 5]: 7 columns x 12 rows.
+        assert_eq!(inside, 25 * 21 - 7 * 12);
+    }
 }
