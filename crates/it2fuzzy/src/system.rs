@@ -116,6 +116,7 @@ pub struct Scratch {
     bp: Vec<f64>,
     bp2: Vec<f64>,
     segments: Vec<Segment>,
+    ends: Vec<(f64, f64)>,
     prefix: Vec<f64>,
     keep_aggregated: bool,
     eval: Evaluation,
@@ -175,6 +176,19 @@ struct CCons {
     last: usize,
     /// Piecewise-linear breakpoints of lower and upper MFs over the domain (exact reducer).
     pieces: Option<(Pieces, Pieces)>,
+    /// Where the lower and upper pieces are non-zero: outside, the MF is 0.
+    nonzero: [(f64, f64); 2],
+}
+
+/// The span outside which a piecewise-linear function is zero.
+fn nonzero_span(p: &[(f64, f64)]) -> (f64, f64) {
+    let (Some(i), Some(j)) = (
+        p.iter().position(|q| q.1 > 0.0),
+        p.iter().rposition(|q| q.1 > 0.0),
+    ) else {
+        return (f64::INFINITY, f64::NEG_INFINITY);
+    };
+    (p[i.saturating_sub(1)].0, p[(j + 1).min(p.len() - 1)].0)
 }
 
 /// A validated, immutable interval type-2 Mamdani fuzzy inference system.
@@ -384,12 +398,18 @@ impl System {
                     (Some(l), Some(u)) => Some((l, u)),
                     _ => None,
                 };
+                let nonzero = pieces
+                    .as_ref()
+                    .map_or([(f64::NEG_INFINITY, f64::INFINITY); 2], |(l, u)| {
+                        [nonzero_span(l), nonzero_span(u)]
+                    });
                 cons.push(CCons {
                     output: oi,
                     set: si,
                     first,
                     last,
                     pieces,
+                    nonzero,
                 });
             }
             grids.push(grid);
@@ -588,6 +608,7 @@ impl System {
             } else {
                 0
             }),
+            ends: Vec::with_capacity(contrib_cap),
             prefix: Vec::with_capacity(4 * (n + 1)),
             keep_aggregated: false,
             eval: Evaluation {
@@ -922,33 +943,35 @@ impl System {
         }
         s.bp.sort_unstable_by(f64::total_cmp);
         s.bp.dedup();
-        // Crossings between contributions (max) or of the sum with 1 (bounded sum).
+        // Crossings between contributions (max) or of the sum with 1 (bounded sum). Each
+        // contribution's end values are computed once per interval.
         s.bp2.clear();
         for j in 0..s.bp.len() - 1 {
             let (x0, x1) = (s.bp[j], s.bp[j + 1]);
             for lower in [false, true] {
-                let mut sum0 = 0.0;
-                let mut sum1 = 0.0;
-                let contribs = s
-                    .contrib
-                    .iter()
-                    .filter(|c| self.cons[c.cons as usize].output == oi);
-                for (a, ca) in contribs.clone().enumerate() {
-                    let (p0, p1) = self.contrib_ends(ca, lower, x0, x1);
-                    sum0 += p0;
-                    sum1 += p1;
-                    if o.aggregation == Aggregation::Max {
-                        for cb in contribs.clone().skip(a + 1) {
-                            let (q0, q1) = self.contrib_ends(cb, lower, x0, x1);
+                s.ends.clear();
+                for c in &s.contrib {
+                    if self.cons[c.cons as usize].output == oi {
+                        s.ends.push(self.contrib_ends(c, lower, x0, x1));
+                    }
+                }
+                if o.aggregation == Aggregation::Max {
+                    for (a, &(p0, p1)) in s.ends.iter().enumerate() {
+                        for &(q0, q1) in &s.ends[a + 1..] {
                             let (d0, d1) = (p0 - q0, p1 - q1);
                             if d0 * d1 < 0.0 {
                                 s.bp2.push(x0 + (x1 - x0) * d0 / (d0 - d1));
                             }
                         }
                     }
-                }
-                if o.aggregation == Aggregation::BoundedSum && (sum0 - 1.0) * (sum1 - 1.0) < 0.0 {
-                    s.bp2.push(x0 + (x1 - x0) * (1.0 - sum0) / (sum1 - sum0));
+                } else {
+                    let (sum0, sum1) = s
+                        .ends
+                        .iter()
+                        .fold((0.0, 0.0), |(a, b), e| (a + e.0, b + e.1));
+                    if (sum0 - 1.0) * (sum1 - 1.0) < 0.0 {
+                        s.bp2.push(x0 + (x1 - x0) * (1.0 - sum0) / (sum1 - sum0));
+                    }
                 }
             }
         }
@@ -986,11 +1009,15 @@ impl System {
         let Some((lp, up)) = cc.pieces.as_ref() else {
             return (0.0, 0.0);
         };
-        let (pts, f) = if lower {
-            (lp, c.firing.lower)
+        let (pts, f, (s0, s1)) = if lower {
+            (lp, c.firing.lower, cc.nonzero[0])
         } else {
-            (up, c.firing.upper)
+            (up, c.firing.upper, cc.nonzero[1])
         };
+        // Outside its non-zero span (or unfired) the contribution is 0: skip the lookups.
+        if x1 <= s0 || x0 >= s1 || f == 0.0 {
+            return (0.0, 0.0);
+        }
         let imp = self.options.implication;
         (
             imp.apply(f, piecewise_side(pts, x0, false)),
