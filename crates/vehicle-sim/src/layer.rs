@@ -1,8 +1,10 @@
 //! Where detections go: the [`DetectionLayer`] interface, implemented for the grid crate's
-//! [`OccupancyGrid`] (for example a dynamic layer the caller owns, seeded with the a-priori
-//! static map so that only unknown obstacles change it).
+//! [`LayeredGrid`] (static a-priori layer plus dynamic detection layer, with revisions; a
+//! detection changes it only where it blocks a cell that was free, so known obstacles do
+//! not trigger replans) and for a plain [`OccupancyGrid`] (for example a dynamic layer the
+//! caller owns, seeded with the a-priori map for the same reason).
 
-use grid::{CellState, OccupancyGrid, Point};
+use grid::{CellState, LayeredGrid, OccupancyGrid, Point};
 
 /// A map layer that range detections are marked into.
 pub trait DetectionLayer {
@@ -20,6 +22,14 @@ impl DetectionLayer for OccupancyGrid {
             }
             _ => false,
         }
+    }
+}
+
+impl DetectionLayer for LayeredGrid {
+    /// [`LayeredGrid::mark_point`]: marks the cell holding `p` as detected; true when the
+    /// combined (inflated) grid changed.
+    fn mark_detection(&mut self, p: Point) -> bool {
+        self.mark_point(p)
     }
 }
 
@@ -50,5 +60,16 @@ mod tests {
         assert!(!g.mark_detection(Point::new(1.2, 0.7)));
         assert!(!g.mark_detection(Point::new(-1.0, 0.5)));
         assert_eq!(g.count(CellState::Occupied), 1);
+    }
+
+    #[test]
+    fn layered_grid_changes_only_for_new_blocking() {
+        let static_layer = OccupancyGrid::from_ascii("#....\n.....", Point::origin(), 1.0).unwrap();
+        let mut layers = LayeredGrid::new(static_layer, 0.0).unwrap();
+        // A return on the known obstacle changes nothing; one in open water does.
+        assert!(!layers.mark_detection(Point::new(0.5, 1.5)));
+        assert!(layers.mark_detection(Point::new(3.5, 0.5)));
+        assert!(!layers.mark_detection(Point::new(3.2, 0.7)));
+        assert_eq!(layers.revision(), 1);
     }
 }

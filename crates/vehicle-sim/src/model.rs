@@ -475,7 +475,8 @@ impl DynamicModel {
         let (tp0, ts0) = (st.thrust_port, st.thrust_starboard);
         let tau = self.p.thruster_time_constant;
         let (a_half, a_full) = if tau > 0.0 {
-            ((-0.5 * dt / tau).exp(), (-dt / tau).exp())
+            let a = (-0.5 * dt / tau).exp();
+            (a, a * a)
         } else {
             (0.0, 0.0)
         };

@@ -85,6 +85,42 @@ impl World {
         Ok(w)
     }
 
+    /// The world of a grid [`Map`](grid::Map): its obstacles, known a priori, followed by
+    /// `unknown` ones the vehicle must discover. A raster map has no shapes; its occupied
+    /// cells (of the uninflated base grid) become rectangles, one per run of occupied cells
+    /// along a row.
+    ///
+    /// # Errors
+    /// [`SimError::Obstacle`] for an invalid shape.
+    pub fn from_map(map: &grid::Map, unknown: &[Obstacle]) -> Result<Self, SimError> {
+        if !map.is_raster() {
+            return Self::from_obstacles(map.obstacles(), unknown);
+        }
+        let base = map.base_grid();
+        let g = base.geometry();
+        let mut known = Vec::new();
+        for y in 0..g.height() as i32 {
+            let mut x = 0;
+            while x < g.width() as i32 {
+                if base.state(grid::Cell::new(x, y)) != Some(grid::CellState::Occupied) {
+                    x += 1;
+                    continue;
+                }
+                let start = x;
+                while base.state(grid::Cell::new(x, y)) == Some(grid::CellState::Occupied) {
+                    x += 1;
+                }
+                let (lo, _) = g.cell_bounds(grid::Cell::new(start, y));
+                let (_, hi) = g.cell_bounds(grid::Cell::new(x - 1, y));
+                known.push(Obstacle::Rectangle {
+                    min: [lo.x, lo.y],
+                    max: [hi.x, hi.y],
+                });
+            }
+        }
+        Self::from_obstacles(&known, unknown)
+    }
+
     /// Adds an obstacle; returns its index.
     ///
     /// # Errors
@@ -293,6 +329,21 @@ mod tests {
             }],
         )
         .unwrap()
+    }
+
+    #[test]
+    fn raster_maps_become_row_runs() {
+        let map = grid::Map::from_ascii("##.#\n....", Point::origin(), 1.0).unwrap();
+        let w = World::from_map(&map, &[]).unwrap();
+        assert_eq!(w.obstacles().len(), 2);
+        let h = w
+            .cast_ray(Point::new(2.5, 0.5), Vector::new(0.0, 1.0), 5.0)
+            .is_none();
+        assert!(h);
+        let h = w
+            .cast_ray(Point::new(0.5, 0.2), Vector::new(0.0, 1.0), 5.0)
+            .unwrap();
+        assert!((h.range - 0.8).abs() < 1e-12 && h.obstacle == 0);
     }
 
     #[test]

@@ -291,3 +291,63 @@ fn a_sequence_runs_its_parts_in_turn() {
         r
     );
 }
+
+#[test]
+fn bang_bang_control_flies_a_heading_matrix_like_tupps_1() {
+    // TUPPS 1.0: 1 m cells, a desired heading per cell, bang-bang heading control.
+    use vehicle_sim::{AutopilotParams, BangBangParams, HeadingControl};
+    let geo = GridGeometry::new(Point::new(-0.5, -0.5), 1.0, 18, 12).unwrap();
+    let goal = Point::new(15.0, 9.0);
+    let field = HeadingSpeedMatrix::from_fn(geo, |_, c| {
+        let d = goal - c;
+        Some(FieldSample {
+            yaw: d.y.atan2(d.x),
+            speed: 0.5,
+        })
+    })
+    .unwrap();
+    let vehicle = VehicleConfig {
+        autopilot: AutopilotParams {
+            heading: HeadingControl::BangBang(BangBangParams::default()),
+            ..AutopilotParams::default()
+        },
+        ..quiet_tupps()
+    };
+    let sim = Simulation::new(
+        SimConfig {
+            start: StartState {
+                x: 1.0,
+                y: 1.0,
+                heading: 2.0,
+                speed: 0.0,
+            },
+            ..config(200.0)
+        },
+        vehicle,
+        World::new(),
+    )
+    .unwrap();
+    let g = FieldGuidance::new(
+        field,
+        FieldGuidanceParams {
+            goal: Some([goal.x, goal.y]),
+            goal_radius: 1.0,
+            speed: None,
+        },
+    )
+    .unwrap();
+    let out = sim.run(Box::new(g)).unwrap();
+    assert_eq!(out.end, EndReason::Finished);
+    // Bang-bang only ever asks for no turn or the full effort (0.5): the commanded yaw
+    // moment, as a fraction of the largest, is one of three values.
+    let rho = 0.58;
+    let f = |t: Real| if t >= 0.0 { t } else { rho * t };
+    for r in &out.log.records {
+        let c = r.command.unwrap();
+        let n = (f(c.starboard) - f(c.port)) / (1.0 + rho);
+        assert!([0.0, 0.5, -0.5].iter().any(|v| (n - v).abs() < 1e-9), "{n}");
+    }
+    let straight =
+        (out.log.path_length() - (goal - Point::new(1.0, 1.0)).norm()) / out.log.path_length();
+    assert!(straight < 0.15, "path {} m", out.log.path_length());
+}

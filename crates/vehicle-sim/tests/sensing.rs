@@ -380,3 +380,58 @@ fn unknown_obstacle_is_detected_and_the_hook_replans() {
         .fold(Real::INFINITY, Real::min);
     assert!(cpa > 0.45, "closest approach {cpa} m");
 }
+
+#[test]
+fn navigation_noise_matches_its_specification() {
+    use vehicle_sim::{Guidance, GuidanceInput, NavSensorParams, PositionSensorParams, Setpoint};
+    struct Idle;
+    impl Guidance for Idle {
+        fn name(&self) -> &str {
+            "idle"
+        }
+        fn update(&mut self, _: &GuidanceInput, _: &mut Vec<EventKind>) -> Setpoint {
+            Setpoint::Idle
+        }
+    }
+    let errors = |position: PositionSensorParams| {
+        let vehicle = VehicleConfig {
+            nav: NavSensorParams {
+                position,
+                ..NavSensorParams::default()
+            },
+            lidar: None,
+            ..VehicleConfig::tupps()
+        };
+        let sim = Simulation::new(config(2000.0), vehicle, World::new()).unwrap();
+        let out = sim.run(Box::new(Idle)).unwrap();
+        out.log
+            .records
+            .iter()
+            .map(|r| {
+                let m = r.measured.unwrap();
+                (
+                    m.x - r.x,
+                    m.y - r.y,
+                    grid::wrap_angle(m.heading - r.heading),
+                )
+            })
+            .collect::<Vec<_>>()
+    };
+    // Indoor (Marvelmind): bounded by +/-0.02 m and spread over the band (uniform: sd
+    // 0.02 / sqrt 3).
+    let e = errors(PositionSensorParams::indoor());
+    assert!(
+        e.iter()
+            .all(|&(x, y, _)| x.abs() <= 0.02 && y.abs() <= 0.02)
+    );
+    let sd = |v: Vec<Real>| (v.iter().map(|x| x * x).sum::<Real>() / v.len() as Real).sqrt();
+    let sx = sd(e.iter().map(|p| p.0).collect());
+    assert!((sx - 0.02 / 3f64.sqrt()).abs() < 0.001, "{sx}");
+    // Heading: 1 degree standard deviation.
+    let sh = sd(e.iter().map(|p| p.2).collect()).to_degrees();
+    assert!((sh - 1.0).abs() < 0.05, "{sh}");
+    // GPS: 1 m horizontal RMS.
+    let e = errors(PositionSensorParams::gps());
+    let rms = (e.iter().map(|p| p.0 * p.0 + p.1 * p.1).sum::<Real>() / e.len() as Real).sqrt();
+    assert!((rms - 1.0).abs() < 0.05, "{rms}");
+}

@@ -380,3 +380,87 @@ fn presets_fly_their_missions() {
         );
     }
 }
+
+#[test]
+fn configurations_load_from_toml() {
+    let text = r#"
+        name = "TUPPS tuned"
+        footprint_radius = 0.5
+        lidar = { max_range = 8.0, resolution = 0.0174533 }
+        [model]
+        kind = "dynamic"
+        max_thrust = 6.0
+        sway = true
+        [autopilot.heading]
+        kind = "bang-bang"
+        deadband = 0.1
+        [battery]
+        capacity_wh = 60.0
+        [nav.position]
+        noise = { kind = "gaussian", sigma = 0.5 }
+    "#;
+    let v: VehicleConfig = toml::from_str(text).unwrap();
+    v.validate().unwrap();
+    assert_eq!(v.name, "TUPPS tuned");
+    assert!(
+        matches!(v.model, vehicle_sim::ModelParams::Dynamic(p) if p.max_thrust == 6.0 && p.sway)
+    );
+    assert!(
+        matches!(v.autopilot.heading, vehicle_sim::HeadingControl::BangBang(b) if b.deadband == 0.1)
+    );
+    assert_eq!(v.battery.capacity_wh, 60.0);
+    assert_eq!(v.battery.hotel_power_w, 20.0); // defaults fill the rest
+    assert_eq!(v.lidar.unwrap().max_range, 8.0);
+    // Unknown fields are errors that name the field.
+    let e = toml::from_str::<VehicleConfig>("[battery]\ncapacity = 1.0\n").unwrap_err();
+    assert!(e.to_string().contains("capacity"), "{e}");
+    let e =
+        toml::from_str::<VehicleConfig>("[model]\nkind = \"dynamic\"\nmas = 1.0\n").unwrap_err();
+    assert!(e.to_string().contains("mas"), "{e}");
+    let cfg: SimConfig = toml::from_str("dt = 0.02\nseed = 9\n[start]\nx = 3.0\n").unwrap();
+    assert_eq!(
+        (cfg.dt, cfg.seed, cfg.start.x, cfg.max_time),
+        (0.02, 9, 3.0, 600.0)
+    );
+    let faults: Vec<FaultSpec> = toml::from_str::<std::collections::BTreeMap<String, Vec<FaultSpec>>>(
+        "[[f]]\nat = 5.0\nfault = { kind = \"thruster_failure\", thruster = \"port\", stuck_at = 0.0 }\n[[f]]\nat = 8.0\nduration = 2.0\nfault = { kind = \"positioning_dropout\" }\n",
+    )
+    .unwrap()
+    .remove("f")
+    .unwrap();
+    assert_eq!(faults.len(), 2);
+    assert_eq!(faults[1].duration, Some(2.0));
+}
+
+#[test]
+fn a_gridded_current_drifts_the_vehicle_by_position() {
+    use vehicle_sim::{Current, GriddedCurrent};
+    // Current 0.2 m/s north west of x = 5, none east of x = 15, linear between.
+    let geo = grid::GridGeometry::new(Point::new(0.0, -50.0), 10.0, 2, 10).unwrap();
+    let v: Vec<[Real; 2]> = (0..20)
+        .map(|i| if i % 2 == 0 { [0.0, 0.2] } else { [0.0, 0.0] })
+        .collect();
+    let current = Current::Gridded(GriddedCurrent::new(geo, v).unwrap());
+    let world = World::new().with_current(current).unwrap();
+    let idle = || -> Box<dyn Guidance> { Box::new(Fixed(Setpoint::Idle)) };
+    for (x, expected) in [(2.0, 0.2), (10.0, 0.1), (18.0, 0.0)] {
+        let cfg = SimConfig {
+            start: StartState {
+                x,
+                ..StartState::default()
+            },
+            ..config(50.0)
+        };
+        let out = Simulation::new(cfg, quiet_tupps(), world.clone())
+            .unwrap()
+            .run(idle())
+            .unwrap();
+        assert!(
+            (out.final_state.y - expected * 50.0).abs() < 1e-9,
+            "x = {x}: {}",
+            out.final_state.y
+        );
+        assert!((out.final_state.x - x).abs() < 1e-12);
+        assert!((out.log.records[10].speed - expected).abs() < 1e-12);
+    }
+}
