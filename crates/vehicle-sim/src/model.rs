@@ -364,6 +364,29 @@ fn drag_root(a: Real, b: Real, f: Real) -> Real {
     }
 }
 
+/// Sine and cosine of `d`: Taylor polynomials (error below 1e-20 for `|d| <= 0.1`) for the
+/// small angle a yaw changes over one RK4 stage, `sin_cos` otherwise.
+#[inline(always)]
+fn small_sin_cos(d: Real) -> (Real, Real) {
+    if d.abs() > 0.1 {
+        return d.sin_cos();
+    }
+    const S3: Real = -1.0 / 6.0;
+    const S5: Real = 1.0 / 120.0;
+    const S7: Real = -1.0 / 5040.0;
+    const S9: Real = 1.0 / 362_880.0;
+    const S11: Real = -1.0 / 39_916_800.0;
+    const C2: Real = -1.0 / 2.0;
+    const C4: Real = 1.0 / 24.0;
+    const C6: Real = -1.0 / 720.0;
+    const C8: Real = 1.0 / 40_320.0;
+    const C10: Real = -1.0 / 3_628_800.0;
+    let d2 = d * d;
+    let sin = d * (1.0 + d2 * (S3 + d2 * (S5 + d2 * (S7 + d2 * (S9 + d2 * S11)))));
+    let cos = 1.0 + d2 * (C2 + d2 * (C4 + d2 * (C6 + d2 * (C8 + d2 * C10))));
+    (sin, cos)
+}
+
 /// The validated dynamic model.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DynamicModel {
@@ -445,11 +468,17 @@ impl DynamicModel {
         }
     }
 
-    /// Time derivative of `[x, y, yaw, u, v, r]` at thrusts `(tp, ts)`.
-    #[inline]
-    fn derivative(&self, s: &[Real; 6], tp: Real, ts: Real, current: &Current) -> [Real; 6] {
-        let (sin, cos) = s[2].sin_cos();
-        let c = current.velocity_at(Point::new(s[0], s[1]));
+    /// Time derivative of `[x, y, yaw, u, v, r]` at thrusts `(tp, ts)`, given the sine and
+    /// cosine of the stage's yaw and the current there.
+    #[inline(always)]
+    fn derivative(
+        &self,
+        s: &[Real; 6],
+        (sin, cos): (Real, Real),
+        tp: Real,
+        ts: Real,
+        c: Vector,
+    ) -> [Real; 6] {
         let (du, dv, dr) = self.accelerations(s[3], s[4], s[5], tp, ts);
         [
             s[3] * cos - s[4] * sin + c.x,
@@ -495,10 +524,29 @@ impl DynamicModel {
                 s[5] + h * k[5],
             ]
         };
-        let k1 = self.derivative(&s0, tp0, ts0, current);
-        let k2 = self.derivative(&add(&s0, &k1, 0.5 * dt), tph, tsh, current);
-        let k3 = self.derivative(&add(&s0, &k2, 0.5 * dt), tph, tsh, current);
-        let k4 = self.derivative(&add(&s0, &k3, dt), tp1, ts1, current);
+        // The stage yaws differ from the start's by a small angle: rotate the start's sine
+        // and cosine by it instead of calling sin_cos four times.
+        let (s0_sin, s0_cos) = s0[2].sin_cos();
+        let trig = |st: &[Real; 6]| {
+            let (sd, cd) = small_sin_cos(st[2] - s0[2]);
+            (s0_sin * cd + s0_cos * sd, s0_cos * cd - s0_sin * sd)
+        };
+        let uniform = current.is_uniform();
+        let c0 = current.velocity_at(Point::new(s0[0], s0[1]));
+        let flow = |st: &[Real; 6]| {
+            if uniform {
+                c0
+            } else {
+                current.velocity_at(Point::new(st[0], st[1]))
+            }
+        };
+        let k1 = self.derivative(&s0, (s0_sin, s0_cos), tp0, ts0, c0);
+        let s1 = add(&s0, &k1, 0.5 * dt);
+        let k2 = self.derivative(&s1, trig(&s1), tph, tsh, flow(&s1));
+        let s2 = add(&s0, &k2, 0.5 * dt);
+        let k3 = self.derivative(&s2, trig(&s2), tph, tsh, flow(&s2));
+        let s3 = add(&s0, &k3, dt);
+        let k4 = self.derivative(&s3, trig(&s3), tp1, ts1, flow(&s3));
         let h6 = dt / 6.0;
         let mut s = [0.0; 6];
         for i in 0..6 {
@@ -770,9 +818,17 @@ impl KinematicModel {
     /// Position update as uSimMarine: mean of the old and new speed along the circular mean
     /// of the old and new heading, plus drift.
     fn propagate(st: &mut VehicleState, prev_speed: Real, prev_yaw: Real, c: Vector, dt: Real) {
-        let yaw = (prev_yaw.sin() + st.yaw.sin()).atan2(prev_yaw.cos() + st.yaw.cos());
+        // The circular mean's direction is the normalised sum of the two unit vectors.
+        let (s0, c0) = prev_yaw.sin_cos();
+        let (s1, c1) = st.yaw.sin_cos();
+        let (sx, cx) = (s0 + s1, c0 + c1);
+        let norm = sx.hypot(cx);
+        let (s, co) = if norm > 1e-12 {
+            (sx / norm, cx / norm)
+        } else {
+            (s1, c1)
+        };
         let speed = 0.5 * (prev_speed + st.surge);
-        let (s, co) = yaw.sin_cos();
         st.x += (speed * co + c.x) * dt;
         st.y += (speed * s + c.y) * dt;
     }
@@ -986,6 +1042,18 @@ impl VehicleModel {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn small_angle_trig_matches_libm() {
+        for i in -120..=120 {
+            let d = i as Real * 0.001;
+            let (s, c) = small_sin_cos(d);
+            assert!(
+                (s - d.sin()).abs() < 2e-16 && (c - d.cos()).abs() < 2e-16,
+                "{d}"
+            );
+        }
+    }
 
     #[test]
     fn drag_root_solves_the_quadratic() {

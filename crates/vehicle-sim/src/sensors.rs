@@ -75,6 +75,21 @@ impl NoiseModel {
             NoiseModel::Uniform { half_width } => half_width * (2.0 * rng.random::<Real>() - 1.0),
         }
     }
+
+    /// Two independent samples; for Gaussian noise both outputs of one Box-Muller draw, so
+    /// half the cost per sample of [`NoiseModel::sample`].
+    pub fn sample_pair(&self, rng: &mut ChaCha8Rng) -> [Real; 2] {
+        match *self {
+            NoiseModel::Gaussian { sigma } => {
+                let u1: Real = 1.0 - rng.random::<Real>();
+                let u2: Real = rng.random::<Real>();
+                let r = sigma * (-2.0 * u1.ln()).sqrt();
+                let (s, c) = (TAU * u2).sin_cos();
+                [r * c, r * s]
+            }
+            _ => [self.sample(rng), self.sample(rng)],
+        }
+    }
 }
 
 /// Where a sensor sits on the vehicle (frame 1 of eqs. 3.8-3.11).
@@ -305,6 +320,9 @@ impl Default for UltrasonicParams {
 pub struct RangeReturn {
     /// Bearing in the sensor frame, rad CCW.
     pub bearing: Real,
+    /// Unit direction of the return in the vehicle frame (frame 1: the bearing turned by the
+    /// mount yaw).
+    pub direction: Vector,
     /// Measured range (noise included), m.
     pub range: Real,
     /// The obstacle that produced it (simulation truth; a real sensor would not know).
@@ -321,9 +339,12 @@ pub struct RangeSensor {
     period: Real,
     /// Ray bearings in the sensor frame (a contiguous fan for a lidar).
     rays: Vec<Real>,
+    /// Ray directions in the vehicle frame (the bearings turned by the mount yaw).
     rel_dirs: Vec<Vector>,
     /// For ultrasonic sensors: (axis bearing, first ray, ray count) per beam.
     beams: Vec<(Real, usize, usize)>,
+    /// For ultrasonic sensors: each beam axis in the vehicle frame.
+    beam_dirs: Vec<Vector>,
     full_circle: bool,
     first: Real,
     step: Real,
@@ -368,9 +389,10 @@ impl RangeSensor {
             min_range: p.min_range,
             noise: p.range_noise,
             period: 1.0 / p.rate_hz,
-            rel_dirs: rays.iter().map(|a| Vector::new(a.cos(), a.sin())).collect(),
+            rel_dirs: vehicle_frame(&rays, p.mount.yaw),
             rays,
             beams: Vec::new(),
+            beam_dirs: Vec::new(),
             full_circle,
             first,
             step,
@@ -429,8 +451,9 @@ impl RangeSensor {
             min_range: 0.0,
             noise: p.range_noise,
             period: 1.0 / p.rate_hz,
-            rel_dirs: rays.iter().map(|a| Vector::new(a.cos(), a.sin())).collect(),
+            rel_dirs: vehicle_frame(&rays, p.mount.yaw),
             rays,
+            beam_dirs: vehicle_frame(&p.beams, p.mount.yaw),
             beams,
             full_circle: false,
             first: 0.0,
@@ -468,8 +491,11 @@ impl RangeSensor {
         out.clear();
         let (x, y, yaw) = pose;
         let heading = yaw + self.mount.yaw;
-        let origin = sensor_to_world(x, y, yaw, self.mount, 0.0, 0.0);
-        let (s, c) = heading.sin_cos();
+        let (s, c) = yaw.sin_cos();
+        let origin = Point::new(
+            x + c * self.mount.forward - s * self.mount.left,
+            y + s * self.mount.forward + c * self.mount.left,
+        );
         scratch.dirs.clear();
         scratch.dirs.extend(
             self.rel_dirs
@@ -484,13 +510,17 @@ impl RangeSensor {
                 full_circle: self.full_circle,
             };
             world.scan(origin, &fan, self.max_range, &mut scratch.hits);
-            for (i, h) in scratch.hits.iter().enumerate() {
-                if let Some(h) = h {
-                    self.push(out, self.rays[i], *h, rng);
-                }
-            }
+            scratch.raw.clear();
+            scratch.raw.extend(
+                scratch
+                    .hits
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(i, h)| h.map(|h| (self.rays[i], self.rel_dirs[i], h))),
+            );
         } else {
-            for &(axis, start, count) in &self.beams {
+            scratch.raw.clear();
+            for (b, &(axis, start, count)) in self.beams.iter().enumerate() {
                 let mut best: Option<RayHit> = None;
                 for d in &scratch.dirs[start..start + count] {
                     let limit = best.map_or(self.max_range, |h| h.range);
@@ -499,22 +529,53 @@ impl RangeSensor {
                     }
                 }
                 if let Some(h) = best {
-                    self.push(out, axis, h, rng);
+                    scratch.raw.push((axis, self.beam_dirs[b], h));
+                }
+            }
+        }
+        // Noise in pairs (one Box-Muller draw gives two samples).
+        for pair in scratch.raw.chunks(2) {
+            let noise = self.noise.sample_pair(rng);
+            for (&(bearing, direction, h), n) in pair.iter().zip(noise) {
+                let range = (h.range + n).min(self.max_range);
+                if range >= self.min_range && range > 0.0 {
+                    out.push(RangeReturn {
+                        bearing,
+                        direction,
+                        range,
+                        obstacle: h.obstacle,
+                    });
                 }
             }
         }
     }
 
-    fn push(&self, out: &mut Vec<RangeReturn>, bearing: Real, h: RayHit, rng: &mut ChaCha8Rng) {
-        let range = (h.range + self.noise.sample(rng)).min(self.max_range);
-        if range >= self.min_range && range > 0.0 {
-            out.push(RangeReturn {
-                bearing,
-                range,
-                obstacle: h.obstacle,
-            });
-        }
+    /// World positions of `returns` seen from the vehicle pose `(x_v, y_v, heading)`
+    /// (eq. 3.11, as [`sensor_to_world`], with one sine and cosine per call).
+    pub fn world_points<'a>(
+        &'a self,
+        returns: &'a [RangeReturn],
+        pose: (Real, Real, Real),
+    ) -> impl Iterator<Item = Point> + 'a {
+        let (x, y, th) = pose;
+        let (s, c) = th.sin_cos();
+        let (f, l) = (self.mount.forward, self.mount.left);
+        returns.iter().map(move |r| {
+            let p1 = Vector::new(f + r.range * r.direction.x, l + r.range * r.direction.y);
+            Point::new(x + c * p1.x - s * p1.y, y + s * p1.x + c * p1.y)
+        })
     }
+}
+
+/// Unit vectors of `bearings` turned by `yaw`.
+fn vehicle_frame(bearings: &[Real], yaw: Real) -> Vec<Vector> {
+    bearings
+        .iter()
+        .map(|a| {
+            let (s, c) = (a + yaw).sin_cos();
+            Vector::new(c, s)
+        })
+        .collect()
 }
 
 /// Reusable buffers for [`RangeSensor::read`].
@@ -522,6 +583,7 @@ impl RangeSensor {
 pub struct ScanScratch {
     dirs: Vec<Vector>,
     hits: Vec<Option<RayHit>>,
+    raw: Vec<(Real, Vector, RayHit)>,
 }
 
 #[cfg(test)]
@@ -565,6 +627,43 @@ mod tests {
         let p0 = t01 * t12 * p2;
         let q = sensor_to_world(xv, yv, th, m, r, b);
         assert!((q.x - p0.x).abs() < 1e-12 && (q.y - p0.y).abs() < 1e-12);
+    }
+
+    #[test]
+    fn world_points_agree_with_the_transform() {
+        let world = World::from_obstacles(
+            &[grid::Obstacle::Circle {
+                center: [4.0, 1.0],
+                radius: 1.5,
+            }],
+            &[],
+        )
+        .unwrap();
+        let mount = Mount {
+            forward: 0.3,
+            left: -0.2,
+            yaw: 0.4,
+        };
+        let lidar = RangeSensor::lidar(&LidarParams {
+            mount,
+            ..LidarParams::default()
+        })
+        .unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let mut out = Vec::new();
+        lidar.read(
+            &world,
+            (0.5, -0.2, 0.3),
+            &mut rng,
+            &mut ScanScratch::default(),
+            &mut out,
+        );
+        assert!(out.len() > 10);
+        let pose = (0.6, -0.1, 0.25);
+        for (r, p) in out.iter().zip(lidar.world_points(&out, pose)) {
+            let q = sensor_to_world(pose.0, pose.1, pose.2, mount, r.range, r.bearing);
+            assert!((p - q).norm() < 1e-12);
+        }
     }
 
     #[test]

@@ -20,7 +20,7 @@ use crate::layer::{DetectionLayer, NoLayer};
 use crate::log::{LogRecord, MeasuredRecord, SetpointRecord, TrajectoryLog};
 use crate::model::{ThrustCommand, VehicleModel, VehicleState};
 use crate::presets::VehicleConfig;
-use crate::sensors::{RangeReturn, RangeSensor, ScanScratch, sensor_to_world};
+use crate::sensors::{RangeReturn, RangeSensor, ScanScratch};
 use crate::world::World;
 use grid::{Point, Real, wrap_angle};
 use rand::SeedableRng;
@@ -468,17 +468,11 @@ impl Simulation {
                         *next_t += sensor.period();
                     }
                     sensor.read(world, pose, rng, &mut scratch, &mut returns);
-                    let m = sensor.mount();
-                    for r in &returns {
+                    let measured = (nav.position.x, nav.position.y, nav.yaw);
+                    let points = sensor.world_points(&returns, measured);
+                    for (r, position) in returns.iter().zip(points) {
                         detections.push(Detection {
-                            position: sensor_to_world(
-                                nav.position.x,
-                                nav.position.y,
-                                nav.yaw,
-                                m,
-                                r.range,
-                                r.bearing,
-                            ),
+                            position,
                             range: r.range,
                             bearing: r.bearing,
                             obstacle: r.obstacle,

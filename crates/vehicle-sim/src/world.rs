@@ -11,6 +11,7 @@ use crate::error::SimError;
 use grid::parry::query::Ray;
 use grid::parry::shape::SharedShape;
 use grid::{Obstacle, Point, Real, Vector, na, wrap_angle};
+use std::f64::consts::TAU;
 
 /// A fan of beams for [`World::scan`]: beam `i` points along world bearing `first + i *
 /// step` (radians CCW from east) with unit direction `dirs[i]`.
@@ -220,41 +221,87 @@ impl World {
             if d - p.radius > max_range {
                 continue;
             }
-            let (lo, hi) = if d <= p.radius || step <= 0.0 {
-                (0_i64, n as i64 - 1)
+            let inside_box = origin.x >= p.min.x
+                && origin.x <= p.max.x
+                && origin.y >= p.min.y
+                && origin.y <= p.max.y;
+            // Bearing interval (relative to the field-of-view centre) the shape can occupy,
+            // or None when the sensor is inside both bounds and every beam must be tried.
+            let interval = if (d <= p.radius && inside_box) || step <= 0.0 {
+                None
             } else {
-                let w = (p.radius / d).asin();
+                // The tighter of the bounding circle's cone and the box's corner span.
                 let rel = wrap_angle(to_c.y.atan2(to_c.x) - fov_centre);
-                let a = ((rel - w) / step + mid).ceil() as i64;
-                let b = ((rel + w) / step + mid).floor() as i64;
-                if b - a + 1 >= n as i64 {
-                    (0, n as i64 - 1)
+                let (mut a, mut b) = if d > p.radius {
+                    let w = (p.radius / d).asin();
+                    (rel - w, rel + w)
                 } else {
-                    (a, b)
-                }
-            };
-            for k in lo..=hi {
-                let i = if full_circle {
-                    k.rem_euclid(n as i64) as usize
-                } else if k < 0 || k >= n as i64 {
-                    continue;
-                } else {
-                    k as usize
+                    (Real::NEG_INFINITY, Real::INFINITY)
                 };
-                let limit = out[i].map_or(max_range, |h| h.range);
-                // The bounding circle is loose for long shapes such as walls: a slab test
-                // against the box is far cheaper than the exact cast.
-                if !slab_hits(origin, dirs[i], p.min, p.max, limit) {
+                if !inside_box {
+                    // Outside a convex box its corners span less than a half turn around
+                    // the direction to the circle centre.
+                    let (mut clo, mut chi) = (Real::INFINITY, Real::NEG_INFINITY);
+                    for (cx, cy) in [
+                        (p.min.x, p.min.y),
+                        (p.max.x, p.min.y),
+                        (p.min.x, p.max.y),
+                        (p.max.x, p.max.y),
+                    ] {
+                        let v = Vector::new(cx - origin.x, cy - origin.y);
+                        // Angle of v from to_c, exact in (-pi, pi].
+                        let ang = (to_c.x * v.y - to_c.y * v.x).atan2(to_c.dot(&v));
+                        clo = clo.min(ang);
+                        chi = chi.max(ang);
+                    }
+                    a = a.max(rel + clo);
+                    b = b.min(rel + chi);
+                }
+                if b < a {
                     continue;
                 }
-                let ray = Ray::new(origin, dirs[i]);
-                if let Some(toi) = p.shape.cast_ray(&p.iso, &ray, limit, true)
-                    && out[i].is_none_or(|h| toi < h.range)
-                {
-                    out[i] = Some(RayHit {
-                        range: toi,
-                        obstacle: j,
-                    });
+                Some((a, b))
+            };
+            // Beam index ranges to try. A full circle wraps indices; a partial fan tries
+            // the interval and its copies a turn either side, clamped to the fan.
+            let mut ranges = [(0_i64, -1_i64); 3];
+            match interval {
+                None => ranges[0] = (0, n as i64 - 1),
+                Some((a, b)) if full_circle => {
+                    let lo = (a / step + mid).ceil() as i64;
+                    let hi = (b / step + mid).floor() as i64;
+                    ranges[0] = if hi - lo + 1 >= n as i64 {
+                        (0, n as i64 - 1)
+                    } else {
+                        (lo, hi)
+                    };
+                }
+                Some((a, b)) => {
+                    for (r, shift) in ranges.iter_mut().zip([-TAU, 0.0, TAU]) {
+                        let lo = (((a + shift) / step + mid).ceil() as i64).max(0);
+                        let hi = (((b + shift) / step + mid).floor() as i64).min(n as i64 - 1);
+                        *r = (lo, hi);
+                    }
+                }
+            }
+            for &(lo, hi) in &ranges {
+                for k in lo..=hi {
+                    let i = k.rem_euclid(n as i64) as usize;
+                    let limit = out[i].map_or(max_range, |h| h.range);
+                    // The bounding circle is loose for long shapes such as walls: a slab
+                    // test against the box is far cheaper than the exact cast.
+                    if !slab_hits(origin, dirs[i], p.min, p.max, limit) {
+                        continue;
+                    }
+                    let ray = Ray::new(origin, dirs[i]);
+                    if let Some(toi) = p.shape.cast_ray(&p.iso, &ray, limit, true)
+                        && out[i].is_none_or(|h| toi < h.range)
+                    {
+                        out[i] = Some(RayHit {
+                            range: toi,
+                            obstacle: j,
+                        });
+                    }
                 }
             }
         }
@@ -263,7 +310,11 @@ impl World {
     /// The first obstacle within `radius` of `p` (contact of a circular footprint), if any.
     pub fn contact(&self, p: Point, radius: Real) -> Option<usize> {
         self.prepared.iter().position(|o| {
-            (o.center - p).norm() <= o.radius + radius
+            p.x >= o.min.x - radius
+                && p.x <= o.max.x + radius
+                && p.y >= o.min.y - radius
+                && p.y <= o.max.y + radius
+                && (o.center - p).norm() <= o.radius + radius
                 && o.shape.distance_to_point(&o.iso, &p, true) <= radius
         })
     }
@@ -315,7 +366,6 @@ fn slab_hits(origin: Point, dir: Vector, min: Point, max: Point, limit: Real) ->
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::f64::consts::TAU;
 
     fn boxed() -> World {
         World::from_obstacles(

@@ -168,18 +168,39 @@ fn broad_phase_scan_agrees_with_brute_force_on_50_shapes() {
         });
     }
     let world = World::from_obstacles(&obstacles, &[]).unwrap();
-    let sensor = RangeSensor::lidar(&exact_lidar(1.0)).unwrap();
+    // A full circle and wide and narrow partial fans (a wide fan's interval can wrap past
+    // its back edge).
+    for fov in [360.0, 300.0, 90.0_f64] {
+        brute_force_check(&world, fov, &mut rng);
+    }
+}
+
+fn brute_force_check(world: &World, fov_deg: Real, rng: &mut ChaCha8Rng) {
+    let sensor = RangeSensor::lidar(&LidarParams {
+        fov: fov_deg.to_radians().min(TAU),
+        ..exact_lidar(1.0)
+    })
+    .unwrap();
+    let n = sensor.ray_count();
+    let (first, step) = if fov_deg >= 360.0 {
+        (-PI, TAU / n as Real)
+    } else {
+        (
+            -(n as Real - 1.0) * 1.0_f64.to_radians() / 2.0,
+            1.0_f64.to_radians(),
+        )
+    };
     for _ in 0..20 {
         let pose = (
             rng.random_range(-15.0..15.0),
             rng.random_range(-15.0..15.0),
             rng.random_range(-PI..PI),
         );
-        let ret = read(&sensor, &world, pose);
+        let ret = read(&sensor, world, pose);
         // Brute force: every beam against every obstacle with the single-ray cast.
         let mut expected = Vec::new();
-        for i in 0..360 {
-            let bearing = -PI + i as Real * TAU / 360.0;
+        for i in 0..n {
+            let bearing = first + i as Real * step;
             let a = pose.2 + bearing;
             if let Some(h) = world.cast_ray(
                 Point::new(pose.0, pose.1),
