@@ -102,7 +102,7 @@ impl Pid {
 }
 
 /// Bang-bang heading control: full turn effort one way or the other outside a deadband,
-/// none inside it. TUPPS 1.0 "output[s] a thrust command using bang-bang control to correct
+/// none inside it. TUPPS 1.0 "output\[s\] a thrust command using bang-bang control to correct
 /// the heading error" with "constant magnitude of the thrust" (dissertation 3.4.1).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]

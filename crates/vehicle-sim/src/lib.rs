@@ -65,21 +65,21 @@
 //!   depletion; collision events.
 #![deny(missing_docs)]
 
-mod battery;
-mod control;
-mod current;
+pub mod battery;
+pub mod control;
+pub mod current;
 mod error;
-mod events;
-mod field;
-mod guidance;
-mod layer;
+pub mod events;
+pub mod field;
+pub mod guidance;
+pub mod layer;
 pub mod log;
-mod model;
+pub mod model;
 pub mod presets;
-mod sensors;
-mod sim;
-mod survey;
-mod world;
+pub mod sensors;
+pub mod sim;
+pub mod survey;
+pub mod world;
 
 pub use battery::{Battery, BatteryParams, BatteryTransition};
 pub use control::{

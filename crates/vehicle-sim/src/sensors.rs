@@ -149,7 +149,7 @@ impl Default for PositionSensorParams {
 
 impl PositionSensorParams {
     /// The Marvelmind indoor positioning of TUPPS 2.0 and 3.0: "+/- 2 cm precision"
-    /// (dissertation section 3.4.2, ref. [2]), modelled as uniform +/-0.02 m per axis, 8 Hz.
+    /// (dissertation section 3.4.2, ref. \[2\]), modelled as uniform +/-0.02 m per axis, 8 Hz.
     pub fn indoor() -> Self {
         Self {
             noise: NoiseModel::Uniform { half_width: 0.02 },
