@@ -164,3 +164,77 @@ fn missing_file_is_an_io_error() {
         Err(Error::Io { .. })
     ));
 }
+
+mod round_trip {
+    use it2fuzzy::studies::blurred_partition;
+    use it2fuzzy::{
+        Aggregation, Implication, It2Set, Mf, Options, Rule, System, TypeReduction, Variable,
+    };
+    use proptest::prelude::*;
+
+    fn system(d: f64, h: f64, sigma: f64, tr: usize, points: usize, w: f64, neg: bool) -> System {
+        let x = blurred_partition("x", 0.0, 10.0, &["a", "b", "c"], d).unwrap();
+        let y = Variable::new("y", -1.0, 1.0)
+            .unwrap()
+            .with_set(It2Set::scaled("lo", Mf::gaussian(-1.0, sigma), h).unwrap())
+            .unwrap()
+            .with_set(It2Set::type1("hi", Mf::piecewise([(-0.5, 0.0), (1.0, 1.0)])).unwrap())
+            .unwrap();
+        let z = Variable::new("z", 0.0, 1.0)
+            .unwrap()
+            .with_set(It2Set::scaled("mid", Mf::triangle(0.0, 0.5, 1.0), h).unwrap())
+            .unwrap()
+            .with_set(It2Set::type1("top", Mf::crisp(0.5, 1.0)).unwrap())
+            .unwrap();
+        let reducers = [
+            TypeReduction::Km,
+            TypeReduction::Ekm,
+            TypeReduction::Eiasc,
+            TypeReduction::NieTan,
+        ];
+        System::builder("rt")
+            .options(Options {
+                type_reduction: reducers[tr],
+                points,
+                implication: if neg {
+                    Implication::Product
+                } else {
+                    Implication::Min
+                },
+                aggregation: if neg {
+                    Aggregation::BoundedSum
+                } else {
+                    Aggregation::Max
+                },
+                ..Options::default()
+            })
+            .input(x)
+            .input(y)
+            .output(z)
+            .rule(
+                Rule::when([("x", "a"), ("y", if neg { "not lo" } else { "lo" })])
+                    .then([("z", "mid")])
+                    .with_weight(w),
+            )
+            .rule(Rule::when_any([("x", "c"), ("y", "hi")]).then([("z", "top")]))
+            .rule(Rule::when([("x", "b")]).then([("z", "mid")]))
+            .build()
+            .unwrap()
+    }
+
+    proptest! {
+        #[test]
+        fn toml_print_parse_round_trip(
+            d in 0.0..1.5f64, h in 0.1..=1.0f64, sigma in 0.05..2.0f64, tr in 0usize..4,
+            points in 2usize..300, w in 0.0..=1.0f64, neg: bool, x in 0.0..10.0f64, yv in -1.0..1.0f64,
+        ) {
+            let s = system(d, h, sigma, tr, points, w, neg);
+            let text = s.to_toml_string().unwrap();
+            let back = System::from_toml_str(&text, "rt.toml").unwrap();
+            prop_assert_eq!(back.to_toml_string().unwrap(), text);
+            prop_assert_eq!(back.evaluate(&[x, yv]).unwrap().outputs().to_vec(), s.evaluate(&[x, yv]).unwrap().outputs().to_vec());
+            let json = System::from_json_str(&s.to_json_string().unwrap(), "rt.json").unwrap();
+            prop_assert_eq!(json.evaluate(&[x, yv]).unwrap().outputs().to_vec(), s.evaluate(&[x, yv]).unwrap().outputs().to_vec());
+        }
+    }
+}
