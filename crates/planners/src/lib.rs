@@ -10,8 +10,11 @@
 #![deny(missing_docs)]
 
 mod error;
+pub mod field;
 pub mod graph;
+pub mod hybrid;
 pub mod path;
+pub mod pfm;
 mod problem;
 pub mod registry;
 pub mod sampling;

@@ -278,6 +278,8 @@ pub static PLANNERS: &[PlannerEntry] = &[
     PlannerEntry::of::<crate::sampling::RrtConnect>(),
     PlannerEntry::of::<crate::sampling::Prm>(),
     PlannerEntry::of::<crate::sampling::PrmStar>(),
+    PlannerEntry::of::<crate::pfm::Pfm>(),
+    PlannerEntry::of::<crate::hybrid::Hybrid>(),
 ];
 
 /// The registered planner names.

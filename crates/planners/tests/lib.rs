@@ -2,6 +2,7 @@
 
 mod benchmarks;
 mod errors;
+mod fields;
 mod properties;
 mod registry;
 mod sampling;

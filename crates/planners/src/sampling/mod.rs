@@ -33,7 +33,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
-mod index;
+pub(crate) mod index;
 mod prm;
 mod rrt;
 mod rrt_connect;
@@ -151,7 +151,7 @@ pub(crate) fn check_probability(name: &'static str, value: Real) -> Result<(), P
 }
 
 pub(crate) fn check_count(name: &'static str, value: u64, max: u64) -> Result<(), PlanError> {
-    if value >= 1 && value <= max {
+    if (1..=max).contains(&value) {
         Ok(())
     } else {
         Err(PlanError::InvalidParameter {
