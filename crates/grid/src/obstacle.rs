@@ -177,8 +177,11 @@ impl Obstacle {
                     shape: "polygon",
                     reason: "triangulation failed; check that the polygon is simple".into(),
                 })?;
-                let parts = tris
+                // A sliver covers no more than rounding error, and parry mis-projects onto
+                // it: leave it out of the parry shape.
+                let parts: Vec<_> = tris
                     .into_iter()
+                    .filter(|&[a, b, c]| triangle_quality(a, b, c) > SLIVER)
                     .map(|[a, b, c]| {
                         (
                             id,
@@ -226,8 +229,15 @@ fn signed_area(points: &[[Real; 2]]) -> Real {
         / 2.0
 }
 
+/// The exact sign (-1, 0 or 1) of `(a - o) x (b - o)`. Rounded cross products misjudge
+/// nearly collinear vertices, and ear clipping then emits triangles outside the polygon.
 fn cross(o: [Real; 2], a: [Real; 2], b: [Real; 2]) -> Real {
-    (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+    let p = |v: [Real; 2]| Point::new(v[0], v[1]);
+    match crate::predicates::orient(p(o), p(a), p(b)) {
+        std::cmp::Ordering::Greater => 1.0,
+        std::cmp::Ordering::Less => -1.0,
+        std::cmp::Ordering::Equal => 0.0,
+    }
 }
 
 fn is_convex(points: &[[Real; 2]]) -> bool {
@@ -277,7 +287,19 @@ fn segments_intersect(a: [Real; 2], b: [Real; 2], c: [Real; 2], d: [Real; 2]) ->
         || (d4 == 0.0 && on(a, b, d))
 }
 
-/// Ear-clipping triangulation of a simple polygon; `None` if no ear can be found.
+/// Triangles with `2 area / longest edge^2` at or below this are slivers.
+const SLIVER: Real = 1e-9;
+
+/// `2 area / longest edge^2`: 0 for a degenerate triangle, sqrt 3 / 2 for an equilateral one.
+fn triangle_quality(a: [Real; 2], b: [Real; 2], c: [Real; 2]) -> Real {
+    let d2 = |p: [Real; 2], q: [Real; 2]| (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2);
+    let longest = d2(a, b).max(d2(b, c)).max(d2(c, a));
+    let area2 = ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])).abs();
+    if longest > 0.0 { area2 / longest } else { 0.0 }
+}
+
+/// Ear-clipping triangulation of a simple polygon with exact orientation tests; `None` if
+/// no ear can be found. May contain slivers (see [`SLIVER`]) when the polygon forces them.
 pub(crate) fn ear_clip(points: &[[Real; 2]]) -> Option<Vec<[[Real; 2]; 3]>> {
     let mut idx: Vec<usize> = (0..points.len()).collect();
     if signed_area(points) < 0.0 {
@@ -286,13 +308,25 @@ pub(crate) fn ear_clip(points: &[[Real; 2]]) -> Option<Vec<[[Real; 2]; 3]>> {
     let mut tris = Vec::with_capacity(points.len().saturating_sub(2));
     while idx.len() > 3 {
         let n = idx.len();
-        let ear = (0..n).find(|&i| {
-            let (a, b, c) = (
+        let corner = |i: usize| {
+            (
                 points[idx[(i + n - 1) % n]],
                 points[idx[i]],
                 points[idx[(i + 1) % n]],
-            );
-            if cross(a, b, c) <= 0.0 {
+            )
+        };
+        // A vertex collinear with its neighbours adds no area: drop it, emit nothing (a
+        // simple polygon has no spikes, so it lies between them).
+        if let Some(flat) = (0..n).find(|&i| {
+            let (a, b, c) = corner(i);
+            cross(a, b, c) == 0.0
+        }) {
+            idx.remove(flat);
+            continue;
+        }
+        let valid = |i: usize| {
+            let (a, b, c) = corner(i);
+            if cross(a, b, c) < 0.0 {
                 return false;
             }
             idx.iter().all(|&k| {
@@ -303,15 +337,23 @@ pub(crate) fn ear_clip(points: &[[Real; 2]]) -> Option<Vec<[[Real; 2]; 3]>> {
                 // The ear must contain no other vertex (boundary included).
                 !(cross(a, b, p) >= 0.0 && cross(b, c, p) >= 0.0 && cross(c, a, p) >= 0.0)
             })
-        })?;
-        tris.push([
-            points[idx[(ear + n - 1) % n]],
-            points[idx[ear]],
-            points[idx[(ear + 1) % n]],
-        ]);
+        };
+        // Prefer a well-shaped ear: sliver triangles are exact here but break parry's
+        // point projection (it reports distance 0 for far points).
+        let ear = (0..n)
+            .find(|&i| {
+                let (a, b, c) = corner(i);
+                triangle_quality(a, b, c) > SLIVER && valid(i)
+            })
+            .or_else(|| (0..n).find(|&i| valid(i)))?;
+        let (a, b, c) = corner(ear);
+        tris.push([a, b, c]);
         idx.remove(ear);
     }
-    tris.push([points[idx[0]], points[idx[1]], points[idx[2]]]);
+    let (a, b, c) = (points[idx[0]], points[idx[1]], points[idx[2]]);
+    if cross(a, b, c) != 0.0 {
+        tris.push([a, b, c]);
+    }
     Some(tris)
 }
 
@@ -352,6 +394,43 @@ mod tests {
             (c.distance_to_point(Point::new(3.0, 0.0)).unwrap() - (3.0 - 2f64.sqrt())).abs()
                 < 1e-12
         );
+    }
+
+    #[test]
+    fn ear_clipping_stays_inside_nearly_degenerate_polygons() {
+        // Regression: an L whose reflex vertex lies (to rounding) on the diagonal between two
+        // other vertices; rounded cross products accepted an ear that covered the notch.
+        let l = Obstacle::Polygon {
+            points: vec![
+                [2.714471236098389, 1.99087462199016],
+                [10.070295977413515, 1.99087462199016],
+                [10.070295977413515, 5.668786992647723],
+                [6.392383606755953, 5.668786992647723],
+                [6.392383606755953, 9.346699363305287],
+                [2.714471236098389, 9.346699363305287],
+            ],
+        };
+        let notch = Point::new(9.75, 8.75);
+        // Nearest is the notch's lower edge y = 5.6688, 3.0812 m below.
+        let d = l.distance_to_point(notch).unwrap();
+        assert!((d - (8.75 - 5.668786992647723)).abs() < 1e-12, "{d}");
+        let (iso, shape) = l.to_parry().unwrap();
+        assert!((shape.distance_to_point(&iso, &notch, true) - d).abs() < 1e-12);
+        // Regression: here ear clipping must emit a sliver (the reflex vertex is collinear
+        // with two others to rounding); parry projected far points onto it at distance 0.
+        let l = Obstacle::Polygon {
+            points: vec![
+                [1.3252329839783579, 0.0],
+                [7.98007781528209, 0.0],
+                [7.98007781528209, 3.327422415651866],
+                [4.652655399630224, 3.327422415651866],
+                [4.652655399630224, 6.654844831303732],
+                [1.3252329839783579, 6.654844831303732],
+            ],
+        };
+        let far = Point::new(-1.5, -1.5);
+        let expect = ((1.3252329839783579f64 + 1.5).powi(2) + 1.5f64.powi(2)).sqrt();
+        assert!((l.distance_to_point(far).unwrap() - expect).abs() < 1e-12);
     }
 
     #[test]

@@ -12,6 +12,7 @@
 //! proportional to the inflated area, not to the grid.
 
 use crate::checker::check_radius;
+use crate::predicates::point_segment_distance_squared;
 use crate::shape::Solid;
 use crate::{Cell, CellState, GridError, GridGeometry, Obstacle, OccupancyGrid, Point, Real};
 
@@ -45,11 +46,108 @@ pub(crate) fn for_each_inflated_cell(
         return;
     };
     let w = g.width() as usize;
+    let ring = match solid {
+        Solid::Convex { vertices } => Some(vertices.as_slice()),
+        Solid::Polygon { ring, .. } => Some(ring.as_slice()),
+        _ => None,
+    };
+    // Polygons with a real inflation: the Minkowski sum is the polygon plus one capsule per
+    // edge, so stamp the capsules and fill the interior by scanline. A centre the float
+    // scanline could misjudge lies on the boundary to rounding, hence inside a capsule.
+    if let Some(ring) = ring
+        && inflation > 1e-9 * g.resolution().max(1.0)
+        && ring.len() >= 3
+    {
+        let (bw, bh) = ((x1 - x0 + 1) as usize, (y1 - y0 + 1) as usize);
+        let mut mask = vec![false; bw * bh];
+        stamp_capsules(g, ring, inflation, (x0, y0), (bw, bh), &mut mask);
+        fill_interior(g, ring, (x0, y0), (bw, bh), &mut mask);
+        for by in 0..bh {
+            for bx in 0..bw {
+                if mask[by * bw + bx] {
+                    f((y0 as usize + by) * w + x0 as usize + bx);
+                }
+            }
+        }
+        return;
+    }
     for y in y0..=y1 {
         for x in x0..=x1 {
             let c = g.cell_center(Cell::new(x as i32, y as i32));
             if solid.point_within(c, inflation) {
                 f(y as usize * w + x as usize);
+            }
+        }
+    }
+}
+
+/// Marks in `mask` (the box of cells from `origin`, `size` cells) every centre within
+/// `radius` (closed) of an edge of `ring`, each edge over its own capsule's box only.
+fn stamp_capsules(
+    g: &GridGeometry,
+    ring: &[Point],
+    radius: Real,
+    origin: (i64, i64),
+    size: (usize, usize),
+    mask: &mut [bool],
+) {
+    let r2 = radius * radius;
+    let n = ring.len();
+    let grow = crate::Vector::new(radius, radius);
+    for i in 0..n {
+        let (a, b) = (ring[i], ring[(i + 1) % n]);
+        let lo = Point::new(a.x.min(b.x), a.y.min(b.y)) - grow;
+        let hi = Point::new(a.x.max(b.x), a.y.max(b.y)) + grow;
+        let Some(((cx0, cx1), (cy0, cy1))) = centre_range(g, lo, hi) else {
+            continue;
+        };
+        for y in cy0.max(origin.1)..=cy1.min(origin.1 + size.1 as i64 - 1) {
+            for x in cx0.max(origin.0)..=cx1.min(origin.0 + size.0 as i64 - 1) {
+                let k = (y - origin.1) as usize * size.0 + (x - origin.0) as usize;
+                if !mask[k] {
+                    let c = g.cell_center(Cell::new(x as i32, y as i32));
+                    mask[k] = point_segment_distance_squared(c, a, b) <= r2;
+                }
+            }
+        }
+    }
+}
+
+/// Marks in `mask` every centre strictly inside `ring` by an even-odd scanline per row.
+fn fill_interior(
+    g: &GridGeometry,
+    ring: &[Point],
+    origin: (i64, i64),
+    size: (usize, usize),
+    mask: &mut [bool],
+) {
+    let n = ring.len();
+    let mut xs: Vec<Real> = Vec::with_capacity(n);
+    let (ox, res) = (g.origin().x, g.resolution());
+    for by in 0..size.1 {
+        let yc = g.cell_center(Cell::new(0, (origin.1 + by as i64) as i32)).y;
+        xs.clear();
+        for i in 0..n {
+            let (a, b) = (ring[i], ring[(i + 1) % n]);
+            // Half-open in y so a vertex on the scanline is counted once.
+            if (a.y <= yc) != (b.y <= yc) {
+                xs.push(a.x + (yc - a.y) * (b.x - a.x) / (b.y - a.y));
+            }
+        }
+        xs.sort_by(Real::total_cmp);
+        for pair in xs.chunks_exact(2) {
+            // Centres x with pair[0] <= x <= pair[1]: columns from ceil to floor of
+            // (x - ox) / res - 0.5, clamped to the box.
+            let c0 = ((pair[0] - ox) / res - 0.5).ceil().max(origin.0 as Real);
+            let c1 = ((pair[1] - ox) / res - 0.5)
+                .floor()
+                .min((origin.0 + size.0 as i64 - 1) as Real);
+            if c0 > c1 {
+                continue;
+            }
+            let row = by * size.0;
+            for x in c0 as i64..=c1 as i64 {
+                mask[row + (x - origin.0) as usize] = true;
             }
         }
     }

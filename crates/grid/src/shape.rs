@@ -2,35 +2,24 @@
 //! the clearance queries.
 //!
 //! Every obstacle becomes a [`Solid`]: an axis-aligned box, a disc, a convex polygon
-//! (counter-clockwise) or a simple polygon (ear-clipped triangles plus its boundary edges).
+//! (counter-clockwise) or a simple polygon (its vertex ring, either winding).
 //! Containment and segment-intersection tests use exact orientation predicates (discs
 //! excepted: their boundary is not representable); distances are closed-form (no iterative
 //! GJK tolerance), accurate to a few ulps.
 
 use crate::predicates::{
     convex_contains, point_segment_distance, point_segment_distance_squared, ring_contains,
-    segment_meets_convex, segment_segment_distance,
+    segment_meets_convex, segment_segment_distance, segments_intersect,
 };
 use crate::{GridError, Obstacle, Point, Real, Vector, na, parry};
 
 /// An obstacle ready for closed-form queries.
 #[derive(Clone, Debug)]
 pub(crate) enum Solid {
-    Aabb {
-        min: Point,
-        max: Point,
-    },
-    Disc {
-        center: Point,
-        radius: Real,
-    },
-    Convex {
-        vertices: Vec<Point>,
-    },
-    Polygon {
-        triangles: Vec<[Point; 3]>,
-        ring: Vec<Point>,
-    },
+    Aabb { min: Point, max: Point },
+    Disc { center: Point, radius: Real },
+    Convex { vertices: Vec<Point> },
+    Polygon { ring: Vec<Point> },
 }
 
 fn ccw(mut v: Vec<Point>) -> Vec<Point> {
@@ -87,23 +76,10 @@ impl Solid {
             Obstacle::ConvexPolygon { points } => Solid::Convex {
                 vertices: ccw(points.iter().map(pt).collect()),
             },
-            Obstacle::Polygon { points } => {
-                let tris =
-                    crate::obstacle::ear_clip(points).ok_or_else(|| GridError::InvalidShape {
-                        shape: "polygon",
-                        reason: "triangulation failed; check that the polygon is simple".into(),
-                    })?;
-                Solid::Polygon {
-                    triangles: tris
-                        .into_iter()
-                        .map(|t| {
-                            let v = ccw(t.iter().map(pt).collect());
-                            [v[0], v[1], v[2]]
-                        })
-                        .collect(),
-                    ring: points.iter().map(pt).collect(),
-                }
-            }
+            // Validation proved the ring simple; every query works on the ring itself.
+            Obstacle::Polygon { points } => Solid::Polygon {
+                ring: points.iter().map(pt).collect(),
+            },
         })
     }
 
@@ -233,8 +209,12 @@ impl Solid {
             }
             Solid::Disc { center, radius } => point_segment_distance(*center, a, b) <= *radius,
             Solid::Convex { vertices } => segment_meets_convex(vertices, a, b),
-            Solid::Polygon { triangles, .. } => {
-                triangles.iter().any(|t| segment_meets_convex(t, a, b))
+            Solid::Polygon { ring } => {
+                // Either end inside, or the segment crosses the boundary.
+                let n = ring.len();
+                ring_contains(ring, a)
+                    || ring_contains(ring, b)
+                    || (0..n).any(|i| segments_intersect(a, b, ring[i], ring[(i + 1) % n]))
             }
         }
     }
@@ -327,9 +307,17 @@ mod tests {
                 [0.0, 5.0],
             ],
         };
-        let Solid::Polygon { triangles, ring } = Solid::from_obstacle(&u).unwrap() else {
+        let Solid::Polygon { ring } = Solid::from_obstacle(&u).unwrap() else {
             panic!("a polygon")
         };
+        let Obstacle::Polygon { points } = &u else {
+            unreachable!()
+        };
+        let triangles: Vec<Vec<Point>> = crate::obstacle::ear_clip(points)
+            .unwrap()
+            .iter()
+            .map(|t| ccw(t.iter().map(|p| Point::new(p[0], p[1])).collect()))
+            .collect();
         let mut inside = 0;
         for i in -4..=28 {
             for j in -4..=24 {
