@@ -769,9 +769,6 @@ fn unit_loop<H: Fn(u32, u32) -> u64, const COSTS: bool>(
             bits &= bits - 1;
             let m = (n as isize + offsets[d]) as u32;
             let next = ctx.nodes[m as usize];
-            if next.stamp == closed {
-                continue;
-            }
             let step = if COSTS {
                 let length = if d < 4 { 1.0 } else { SQRT_2 };
                 move_cost(
@@ -784,7 +781,10 @@ fn unit_loop<H: Fn(u32, u32) -> u64, const COSTS: bool>(
                 DIAGONAL_UNIT
             };
             let g = node.g.saturating_add(step);
-            if next.stamp != generation || g < next.g {
+            // One branch: unseen (an older stamp), or cheaper than the best known. A closed
+            // node is never cheaper under a consistent heuristic; under an inconsistent one
+            // (weighted, Manhattan on 8 moves) it is reopened, as A* must to stay optimal.
+            if (next.stamp < generation) | (g < next.g) {
                 ctx.nodes[m as usize] = Node {
                     g,
                     parent: n,
@@ -875,6 +875,8 @@ fn general_loop<H: Fn(u32, u32) -> u64>(
             let m = (n as isize + mv.offset) as u32;
             let next = ctx.nodes[m as usize];
             if next.stamp == closed || !grid.los_from(n, mv.dx, mv.dy, config.rule) {
+                // A closed node is never improved with the Euclidean heuristic these moves
+                // use by default; checking first saves the line-of-sight test.
                 continue;
             }
             let step = if config.cost_scale > 0.0 {

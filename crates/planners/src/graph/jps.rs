@@ -384,12 +384,11 @@ fn jps_loop(
             };
             let Some((m, steps)) = jump else { continue };
             let next = ctx.nodes[m as usize];
-            if next.stamp == closed {
-                continue;
-            }
             let step = if d < 4 { UNIT } else { DIAGONAL_UNIT };
             let g = node.g + step * steps as u64;
-            if next.stamp != generation || g < next.g {
+            // Unseen, or cheaper; a closed node is never cheaper (consistent octile
+            // heuristic), so no separate closed test.
+            if (next.stamp < generation) | (g < next.g) {
                 ctx.nodes[m as usize] = Node {
                     g,
                     parent: n,

@@ -8,6 +8,7 @@
 
 use crate::PlanError;
 use grid::{Cell, CellState, GridGeometry, OccupancyGrid, Real};
+use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::sync::OnceLock;
 
@@ -87,6 +88,9 @@ pub struct SearchGrid {
     width: u32,
     height: u32,
     stride: usize,
+    /// `floor(2^64 / stride) + 1`: `(i * stride_magic) >> 64 == i / stride` for every
+    /// 32-bit `i` (Lemire, Kaser and Kurz 2019), so index-to-coordinate needs no division.
+    stride_magic: u64,
     blocked: Vec<bool>,
     costs: Vec<u8>,
     has_costs: bool,
@@ -141,6 +145,7 @@ impl SearchGrid {
             width,
             height,
             stride,
+            stride_magic: (u64::MAX / stride as u64).wrapping_add(1),
             blocked,
             costs,
             has_costs,
@@ -199,8 +204,9 @@ impl SearchGrid {
     /// Padded coordinates `(x + 1, y + 1)` of padded index `i`.
     #[inline]
     pub(crate) fn coords(&self, i: u32) -> (i32, i32) {
-        let i = i as usize;
-        ((i % self.stride) as i32, (i / self.stride) as i32)
+        let y = ((i as u128 * self.stride_magic as u128) >> 64) as usize;
+        let x = i as usize - y * self.stride;
+        (x as i32, y as i32)
     }
 
     #[inline]
@@ -249,34 +255,35 @@ impl SearchGrid {
     }
 
     fn build_masks(&self, rule: CornerRule) -> Vec<u8> {
-        let off = self.offsets();
-        let b = &self.blocked;
-        let mut masks = vec![0u8; b.len()];
+        let s = self.stride;
+        let free: Vec<u8> = self.blocked.iter().map(|&b| u8::from(!b)).collect();
+        let mut masks = vec![0u8; free.len()];
+        let strict = rule == CornerRule::Strict;
+        // Diagonal side cells: both free (strict) or not both blocked.
+        let side = |a: u8, c: u8| if strict { a & c } else { a | c };
         for y in 1..=self.height as usize {
-            for x in 1..=self.width as usize {
-                let i = y * self.stride + x;
-                if b[i] {
-                    continue;
-                }
-                let at = |d: usize| b[(i as isize + off[d]) as usize];
-                let mut m = 0u8;
-                for d in 0..4 {
-                    if !at(d) {
-                        m |= 1 << d;
-                    }
-                }
-                for (d, &(dx, dy)) in DIRS.iter().enumerate().skip(4) {
-                    let side_x = at(if dx > 0 { 0 } else { 2 });
-                    let side_y = at(if dy > 0 { 1 } else { 3 });
-                    let sides_ok = match rule {
-                        CornerRule::Strict => !side_x && !side_y,
-                        CornerRule::AllowCornerCutting => !(side_x && side_y),
-                    };
-                    if !at(d) && sides_ok {
-                        m |= 1 << d;
-                    }
-                }
-                masks[i] = m;
+            let rows = (
+                &free[(y - 1) * s..y * s],
+                &free[y * s..(y + 1) * s],
+                &free[(y + 1) * s..(y + 2) * s],
+            );
+            let out = &mut masks[y * s + 1..(y + 1) * s - 1];
+            let cells = rows
+                .0
+                .windows(3)
+                .zip(rows.1.windows(3))
+                .zip(rows.2.windows(3));
+            for (m, ((south, row), north)) in out.iter_mut().zip(cells) {
+                let (w, c, e) = (row[0], row[1], row[2]);
+                let (n, so) = (north[1], south[1]);
+                *m = c
+                    * (e | n << 1
+                        | w << 2
+                        | so << 3
+                        | (north[2] & side(n, e)) << 4
+                        | (north[0] & side(n, w)) << 5
+                        | (south[0] & side(so, w)) << 6
+                        | (south[2] & side(so, e)) << 7);
             }
         }
         masks
@@ -360,12 +367,12 @@ impl BitRows {
         let col_words = ph.div_ceil(64) + 1;
         let mut rows = vec![0u64; row_words * ph];
         let mut cols = vec![0u64; col_words * pw];
-        for y in 0..ph {
-            for x in 0..pw {
-                if !g.blocked[y * pw + x] {
-                    rows[y * row_words + x / 64] |= 1 << (x % 64);
-                    cols[x * col_words + y / 64] |= 1 << (y % 64);
-                }
+        for (y, line) in g.blocked.chunks_exact(pw).enumerate() {
+            let row = &mut rows[y * row_words..(y + 1) * row_words];
+            for (x, &b) in line.iter().enumerate() {
+                let free = u64::from(!b);
+                row[x / 64] |= free << (x % 64);
+                cols[x * col_words + y / 64] |= free << (y % 64);
             }
         }
         Self {
@@ -385,24 +392,54 @@ pub(crate) struct Node {
     pub stamp: u32,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-struct Entry {
-    key: u128,
-    node: u32,
+/// Bits of the insertion counter in an open-list key.
+const COUNTER_BITS: u32 = 36;
+/// Bits of the quantised heuristic in an open-list key.
+const H_BITS: u32 = 64 - COUNTER_BITS;
+/// Heuristic quantisation: `h >> H_SHIFT` is `h` in units of 2^-8 cell.
+const H_SHIFT: u32 = 12;
+
+/// A min-heap of packed `u128` keys `f (64 bits) | h (28 bits) | insertion counter (36
+/// bits)`, with an insertion log that maps each counter to its node. Keys are unique (the
+/// counter), small (16 bytes) and compared with one integer comparison.
+#[derive(Debug, Default)]
+struct OpenList {
+    heap: BinaryHeap<Reverse<u128>>,
+    log: Vec<u32>,
 }
 
-impl Ord for Entry {
-    #[inline]
-    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
-        // Reversed: BinaryHeap is a max-heap and we pop the smallest key.
-        other.key.cmp(&self.key)
+impl OpenList {
+    fn clear(&mut self) {
+        self.heap.clear();
+        self.log.clear();
     }
-}
 
-impl PartialOrd for Entry {
     #[inline]
-    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(other))
+    fn push(&mut self, f: u64, h: u64, node: u32) {
+        let counter = self.log.len() as u128;
+        debug_assert!(counter < 1 << COUNTER_BITS, "insertion counter overflow");
+        // h at 1/256-cell resolution; beyond 2^20 cells of remaining distance ties fall
+        // through to insertion order, still deterministic.
+        let h_key = (h >> H_SHIFT).min((1 << H_BITS) - 1) as u128;
+        self.log.push(node);
+        self.heap.push(Reverse(
+            ((f as u128) << 64) | (h_key << COUNTER_BITS) | counter,
+        ));
+    }
+
+    #[inline]
+    fn peek(&self) -> Option<u128> {
+        self.heap.peek().map(|k| k.0)
+    }
+
+    #[inline]
+    fn pop(&mut self) -> Option<u128> {
+        self.heap.pop().map(|k| k.0)
+    }
+
+    #[inline]
+    fn node(&self, key: u128) -> u32 {
+        self.log[(key & ((1 << COUNTER_BITS) - 1)) as usize]
     }
 }
 
@@ -413,9 +450,8 @@ impl PartialOrd for Entry {
 #[derive(Debug, Default)]
 pub struct SearchContext {
     pub(crate) nodes: Vec<Node>,
-    heap: BinaryHeap<Entry>,
+    open: OpenList,
     generation: u32,
-    counter: u32,
 }
 
 impl SearchContext {
@@ -438,38 +474,34 @@ impl SearchContext {
             self.generation = 0;
         }
         self.generation += 2;
-        self.heap.clear();
-        self.counter = 0;
+        self.open.clear();
         self.generation
     }
 
     /// Queues `node` with priority `(f, h, insertion order)`, smallest first.
     #[inline]
     pub(crate) fn push(&mut self, f: u64, h: u64, node: u32) {
-        // h is stored with 1/4096-cell resolution in 32 bits; beyond 2^20 cells of
-        // remaining distance ties fall through to insertion order, still deterministic.
-        let h_key = (h >> 8).min(u32::MAX as u64) as u128;
-        let key = ((f as u128) << 64) | (h_key << 32) | self.counter as u128;
-        self.counter = self.counter.wrapping_add(1);
-        self.heap.push(Entry { key, node });
+        self.open.push(f, h, node);
     }
 
     /// Pops the node with the smallest key.
     #[inline]
     pub(crate) fn pop(&mut self) -> Option<u32> {
-        self.heap.pop().map(|e| e.node)
+        let key = self.open.pop()?;
+        Some(self.open.node(key))
     }
 
     /// Pops the node with the smallest key, with the key's `f`.
     #[inline]
     pub(crate) fn pop_entry(&mut self) -> Option<(u64, u32)> {
-        self.heap.pop().map(|e| ((e.key >> 64) as u64, e.node))
+        let key = self.open.pop()?;
+        Some(((key >> 64) as u64, self.open.node(key)))
     }
 
     /// The smallest `f` on the open list.
     #[inline]
     pub(crate) fn peek_f(&self) -> Option<u64> {
-        self.heap.peek().map(|e| (e.key >> 64) as u64)
+        self.open.peek().map(|k| (k >> 64) as u64)
     }
 }
 
@@ -549,6 +581,36 @@ mod tests {
     }
 
     #[test]
+    fn fast_coordinates_match_division() {
+        for width in [1u32, 2, 3, 7, 62, 63, 64, 100, 511, 1000, 4093] {
+            let g = SearchGrid::new(
+                &OccupancyGrid::new(
+                    GridGeometry::new(Point::origin(), 1.0, width, 3).unwrap(),
+                    CellState::Free,
+                )
+                .unwrap(),
+                false,
+            )
+            .unwrap();
+            let s = g.stride();
+            for i in (0..g.padded_len() as u32).chain([u32::MAX - 1, u32::MAX / 3]) {
+                let (x, y) = g.coords(i);
+                assert_eq!((x as usize, y as usize), (i as usize % s, i as usize / s));
+            }
+        }
+        // The magic is exact for every 32-bit numerator, checked at the extremes of a
+        // large stride too.
+        let stride = 65_537u64;
+        let magic = (u64::MAX / stride).wrapping_add(1);
+        for i in [0u32, 1, 65_536, 65_537, u32::MAX - 1, u32::MAX] {
+            assert_eq!(
+                ((i as u128 * magic as u128) >> 64) as u64,
+                i as u64 / stride
+            );
+        }
+    }
+
+    #[test]
     fn context_generations_restart_cleanly() {
         let mut ctx = SearchContext::new();
         let g1 = ctx.begin(10);
@@ -566,14 +628,49 @@ mod tests {
     fn heap_orders_by_f_then_h_then_insertion() {
         let mut ctx = SearchContext::new();
         ctx.begin(1);
-        ctx.push(10, 5 << 8, 1);
-        ctx.push(10, 3 << 8, 2);
-        ctx.push(9, 100 << 8, 3);
-        ctx.push(10, 3 << 8, 4);
+        ctx.push(10, 5 << 12, 1);
+        ctx.push(10, 3 << 12, 2);
+        ctx.push(9, 100 << 12, 3);
+        ctx.push(10, 3 << 12, 4);
         assert_eq!(ctx.pop(), Some(3));
         assert_eq!(ctx.pop(), Some(2));
         assert_eq!(ctx.pop(), Some(4));
         assert_eq!(ctx.pop(), Some(1));
         assert_eq!(ctx.pop(), None);
+    }
+
+    #[test]
+    fn open_list_pops_in_key_order() {
+        // A deterministic pseudo-random sequence of pushes and pops against a sorted model.
+        let mut open = OpenList::default();
+        let mut model: Vec<u128> = Vec::new();
+        let mut x = 0x2545_f491_4f6c_dd1du64;
+        for step in 0..20_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            if !x.is_multiple_of(3) || model.is_empty() {
+                let (f, h) = (x % 50, ((x >> 8) % 7) << H_SHIFT);
+                let counter = open.log.len() as u128;
+                open.push(f, h, step);
+                model.push(
+                    ((f as u128) << 64) | (((h >> H_SHIFT) as u128) << COUNTER_BITS) | counter,
+                );
+            } else {
+                model.sort_unstable();
+                let expected = model.remove(0);
+                let key = open.pop().unwrap();
+                assert_eq!(key, expected);
+                assert_eq!(
+                    open.log[(key & ((1 << COUNTER_BITS) - 1)) as usize],
+                    open.node(key)
+                );
+            }
+        }
+        model.sort_unstable();
+        for expected in model {
+            assert_eq!(open.pop(), Some(expected));
+        }
+        assert_eq!(open.pop(), None);
     }
 }
