@@ -7,6 +7,7 @@
 mod exit;
 mod fis;
 mod mission;
+mod plan;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -27,6 +28,8 @@ enum Command {
     /// Inspect and compare missions (tasks, events, transitions) of scenario files.
     #[command(subcommand)]
     Mission(mission::MissionCommand),
+    /// Plan a path on a map (map TOML, Moving AI .map or ROS map.yaml) with any planner.
+    Plan(plan::PlanArgs),
 }
 
 fn main() -> ExitCode {
@@ -34,6 +37,7 @@ fn main() -> ExitCode {
     let outcome = match cli.command {
         Command::Fis(cmd) => fis::run(cmd),
         Command::Mission(cmd) => mission::run(cmd),
+        Command::Plan(args) => plan::run(args),
     };
     exit::finish(outcome)
 }

@@ -1,0 +1,249 @@
+//! `perform-cli plan MAP --planner NAME`: plan one path and print its length, time and
+//! expansions, as text or JSON, optionally drawn as SVG.
+//!
+//! Map formats, by extension:
+//! - `.toml`: a map TOML (`grid::map`): shapes, buffer, vehicle radius, start and goal in
+//!   metres, and per-planner parameters in `[planners.NAME]` (`--param` overrides them).
+//!   Sampling planners and Theta*'s `line_of_sight=exact` get the exact shape checker.
+//! - `.map`: a Moving AI grid (1 m cells, south-west corner at the origin). `--start X,Y`
+//!   and `--goal X,Y` are **Moving AI cell coordinates**: `x` counts columns from the left,
+//!   `y` counts rows *down from the top*, as in `.map.scen` files. The plan's waypoints are
+//!   world metres (y north), so Moving AI cell `(x, y)` has its centre at
+//!   `(x + 0.5, height - y - 0.5)`.
+//! - `.yaml` / `.yml`: a ROS map_server `map.yaml`; `--start` and `--goal` in metres.
+
+use crate::exit::{Failure, Outcome, bad_input, evaluation};
+use anyhow::{Context, anyhow};
+use clap::Args;
+use grid::svg::{PathStyle, SvgMap};
+use grid::{CollisionChecker, Map, Point, ShapeChecker, movingai, ros};
+use planners::{PlanError, Problem, registry};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// Arguments of `perform-cli plan`.
+#[derive(Debug, Args)]
+#[command(after_help = "\
+Coordinates: for a Moving AI .map, --start and --goal are Moving AI cells (x from the left, \
+y down from the top, as in .map.scen files); otherwise metres. Printed waypoints are always \
+world metres (x east, y north; a .map has 1 m cells with its south-west corner at the \
+origin, so Moving AI cell (x, y) is at (x + 0.5, height - y - 0.5)).
+
+Exit codes: 0 a plan, 1 no path (or the planner's budget ran out), 2 bad input.")]
+pub struct PlanArgs {
+    /// The map: a map TOML with start and goal, a Moving AI `.map`, or a ROS `map.yaml`.
+    pub map: PathBuf,
+    /// The planner: astar, jps, dijkstra, theta-star, lazy-theta-star, rrt, rrt-star,
+    /// rrt-connect, prm, prm-star, ...
+    #[arg(long, default_value = "astar")]
+    pub planner: String,
+    /// Start `X,Y`: Moving AI cell coordinates (y from the top) for a `.map`, metres
+    /// otherwise. Overrides the map file's start.
+    #[arg(long, value_name = "X,Y", value_parser = parse_pair, allow_hyphen_values = true)]
+    pub start: Option<(f64, f64)>,
+    /// Goal `X,Y`, as `--start`.
+    #[arg(long, value_name = "X,Y", value_parser = parse_pair, allow_hyphen_values = true)]
+    pub goal: Option<(f64, f64)>,
+    /// A planner parameter `name=value` (repeatable); see the planner's `…Params` docs.
+    #[arg(long = "param", value_name = "NAME=VALUE")]
+    pub params: Vec<String>,
+    /// The plan may end this many metres from the goal (sampling planners).
+    #[arg(long, default_value_t = 0.0)]
+    pub goal_tolerance: f64,
+    /// Draw the grid, the inflated obstacles and the path to this SVG file.
+    #[arg(long, value_name = "FILE")]
+    pub svg: Option<PathBuf>,
+    /// Print `{"planner", "length", "expansions", "time_ms", "waypoints"}` as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn parse_pair(text: &str) -> Result<(f64, f64), String> {
+    let (x, y) = text
+        .split_once(',')
+        .ok_or_else(|| format!("expected X,Y, got {text:?}"))?;
+    let num = |s: &str| {
+        s.trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| format!("expected a finite number, got {s:?}"))
+    };
+    Ok((num(x)?, num(y)?))
+}
+
+/// A loaded map with how its coordinates are read.
+struct Loaded {
+    map: Map,
+    /// Exact checker over the true shapes (map TOML only).
+    checker: Option<ShapeChecker>,
+    /// Moving AI map height when `--start`/`--goal` are Moving AI cell coordinates.
+    movingai_height: Option<u32>,
+}
+
+fn load(path: &Path) -> anyhow::Result<Loaded> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    let what = || format!("cannot load map {}", path.display());
+    match ext.as_deref() {
+        Some("toml") => {
+            let map = Map::load(path).with_context(what)?;
+            let checker = map.shape_checker();
+            Ok(Loaded {
+                map,
+                checker,
+                movingai_height: None,
+            })
+        }
+        Some("map") => {
+            let grid = movingai::load_map(path).with_context(what)?;
+            let height = grid.geometry().height();
+            Ok(Loaded {
+                map: Map::from_raster(grid, 0.0, 0.0).with_context(what)?,
+                checker: None,
+                movingai_height: Some(height),
+            })
+        }
+        Some("yaml" | "yml") => {
+            let grid = ros::load(path).with_context(what)?;
+            Ok(Loaded {
+                map: Map::from_raster(grid, 0.0, 0.0).with_context(what)?,
+                checker: None,
+                movingai_height: None,
+            })
+        }
+        _ => Err(anyhow!(
+            "cannot load map {}: unknown format, expected .toml, .map or .yaml",
+            path.display()
+        )),
+    }
+}
+
+/// The world point for a `--start`/`--goal` pair, or the map's own.
+fn endpoint(
+    loaded: &Loaded,
+    given: Option<(f64, f64)>,
+    from_map: Option<Point>,
+    what: &str,
+) -> anyhow::Result<Point> {
+    let Some((x, y)) = given else {
+        return from_map.ok_or_else(|| anyhow!("the map has no {what}: give --{what} X,Y"));
+    };
+    let Some(height) = loaded.movingai_height else {
+        return Ok(Point::new(x, y));
+    };
+    let width = loaded.map.geometry().width();
+    let cell = (x.fract() == 0.0 && y.fract() == 0.0 && x >= 0.0 && y >= 0.0)
+        .then_some((x as u64, y as u64))
+        .filter(|&(cx, cy)| cx < width as u64 && cy < height as u64)
+        .ok_or_else(|| {
+            anyhow!(
+                "--{what} {x},{y} is not a Moving AI cell of this {width} x {height} map \
+                 (integers, x from the left, y from the top)"
+            )
+        })?;
+    let cell = movingai::to_cell(cell.0 as u32, cell.1 as u32, height);
+    Ok(loaded.map.geometry().cell_center(cell))
+}
+
+/// Planner parameters: the map file's `[planners.NAME]`, overridden by `--param`.
+fn parameters(map: &Map, planner: &str, args: &[String]) -> anyhow::Result<Vec<(String, String)>> {
+    let mut merged: BTreeMap<String, String> =
+        map.planner_params(planner).cloned().unwrap_or_default();
+    for text in args {
+        let (name, value) = registry::parse_assignment(text)?;
+        merged.insert(name.to_string(), value.to_string());
+    }
+    Ok(merged.into_iter().collect())
+}
+
+/// Exit code 1 for a search that ran and failed, 2 for input the planner rejects.
+fn plan_failure(e: PlanError) -> Failure {
+    match e {
+        PlanError::NoPath { .. }
+        | PlanError::BudgetExhausted { .. }
+        | PlanError::LocalMinimum { .. }
+        | PlanError::Oscillation { .. } => evaluation(e),
+        _ => bad_input(e),
+    }
+}
+
+/// Runs `perform-cli plan`.
+pub fn run(args: PlanArgs) -> Outcome {
+    let loaded = load(&args.map).map_err(bad_input)?;
+    let map = &loaded.map;
+    let start = endpoint(&loaded, args.start, map.start(), "start").map_err(bad_input)?;
+    let goal = endpoint(&loaded, args.goal, map.goal(), "goal").map_err(bad_input)?;
+    let params = parameters(map, &args.planner, &args.params).map_err(bad_input)?;
+    let pairs: Vec<(&str, &str)> = params
+        .iter()
+        .map(|(k, v)| (k.as_str(), v.as_str()))
+        .collect();
+    let planner = registry::build(&args.planner, &pairs).map_err(bad_input)?;
+    let mut problem = Problem::new(map.grid(), start, goal);
+    problem.goal_tolerance = args.goal_tolerance;
+    problem.checker = loaded.checker.as_ref().map(|c| c as &dyn CollisionChecker);
+    let plan = planner.plan(&problem).map_err(|e| {
+        let mut failure = plan_failure(e);
+        if let (Some(_), Failure::BadInput(err)) = (loaded.movingai_height, &mut failure) {
+            let given = |p: Option<(f64, f64)>| {
+                p.map_or("from the map".into(), |(x, y)| format!("{x},{y}"))
+            };
+            *err = anyhow!(
+                "{err} (Moving AI cells: start {}, goal {})",
+                given(args.start),
+                given(args.goal)
+            );
+        }
+        failure
+    })?;
+    let time_ms = plan.stats.wall_time.as_secs_f64() * 1e3;
+
+    if let Some(path) = &args.svg {
+        let mut drawing = SvgMap::new(map.geometry()).map(map);
+        if let Some(edges) = &plan.explored {
+            drawing = drawing.edges(edges, "#bbbbbb");
+        }
+        drawing
+            .path(&plan.waypoints, &PathStyle::labelled(planner.name()))
+            .start(start)
+            .goal(goal)
+            .title(format!(
+                "{}: {} m",
+                planner.name(),
+                format_number(plan.length, 3)
+            ))
+            .save(path)
+            .with_context(|| format!("cannot write {}", path.display()))
+            .map_err(bad_input)?;
+    }
+
+    if args.json {
+        // Written by hand to keep the documented key order.
+        let waypoints: Vec<[f64; 2]> = plan.waypoints.iter().map(|p| [p.x, p.y]).collect();
+        println!(
+            "{{\"planner\": {}, \"length\": {}, \"expansions\": {}, \"time_ms\": {}, \"waypoints\": {}}}",
+            serde_json::Value::from(planner.name()),
+            serde_json::Value::from(plan.length),
+            plan.stats.expansions,
+            serde_json::Value::from(time_ms),
+            serde_json::to_string(&waypoints).map_err(bad_input)?,
+        );
+    } else {
+        println!("planner     {}", planner.name());
+        println!("length      {} m", format_number(plan.length, 3));
+        println!("time        {} ms", format_number(time_ms, 3));
+        println!("expansions  {}", plan.stats.expansions);
+        if plan.stats.samples > 0 {
+            println!("samples     {}", plan.stats.samples);
+        }
+        println!("waypoints   {}", plan.waypoints.len());
+    }
+    Ok(())
+}
+
+fn format_number(v: f64, decimals: usize) -> String {
+    format!("{v:.decimals$}")
+}

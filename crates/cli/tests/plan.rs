@@ -1,0 +1,314 @@
+//! `perform-cli plan`: formats, output, exit codes.
+
+use grid::{CollisionChecker, Map, Point, movingai};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+fn repo(rel: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(rel)
+}
+
+fn plan(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_perform-cli"))
+        .arg("plan")
+        .args(args)
+        .output()
+        .expect("cannot run perform-cli")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A fresh directory under the system temp dir.
+fn temp_dir() -> PathBuf {
+    static N: AtomicUsize = AtomicUsize::new(0);
+    let dir = std::env::temp_dir().join(format!(
+        "perform-cli-plan-{}-{}",
+        std::process::id(),
+        N.fetch_add(1, Ordering::Relaxed)
+    ));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Parses the JSON output and checks it has exactly the documented keys, in order.
+fn json(o: &Output) -> serde_json::Value {
+    assert!(o.status.success(), "{}", stderr(o));
+    let text = stdout(o);
+    let keys: Vec<usize> = [
+        "\"planner\"",
+        "\"length\"",
+        "\"expansions\"",
+        "\"time_ms\"",
+        "\"waypoints\"",
+    ]
+    .iter()
+    .map(|k| {
+        text.find(k)
+            .unwrap_or_else(|| panic!("{k} missing in {text}"))
+    })
+    .collect();
+    assert!(keys.windows(2).all(|w| w[0] < w[1]), "key order: {text}");
+    let v: serde_json::Value = serde_json::from_str(text.trim()).unwrap();
+    assert_eq!(v.as_object().unwrap().len(), 5, "{text}");
+    v
+}
+
+fn waypoints(v: &serde_json::Value) -> Vec<Point> {
+    v["waypoints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| Point::new(p[0].as_f64().unwrap(), p[1].as_f64().unwrap()))
+        .collect()
+}
+
+#[test]
+fn moving_ai_map_reproduces_scenario_optima() {
+    let map = repo("fixtures/data/movingai/arena2.map");
+    let scenarios =
+        movingai::load_scenarios(repo("fixtures/data/movingai/arena2.map.scen")).unwrap();
+    let grid = movingai::load_map(&map).unwrap();
+    let height = grid.geometry().height();
+    // One short and one long scenario, read back into Moving AI's own coordinates.
+    for s in [&scenarios[5], &scenarios[scenarios.len() - 3]] {
+        let (sx, sy) = movingai::from_cell(s.start, height).unwrap();
+        let (gx, gy) = movingai::from_cell(s.goal, height).unwrap();
+        for planner in ["astar", "jps"] {
+            let o = plan(&[
+                map.to_str().unwrap(),
+                "--planner",
+                planner,
+                "--start",
+                &format!("{sx},{sy}"),
+                "--goal",
+                &format!("{gx},{gy}"),
+                "--json",
+            ]);
+            let v = json(&o);
+            assert_eq!(v["planner"], planner);
+            let length = v["length"].as_f64().unwrap();
+            assert!(
+                (length - s.optimal_length).abs() < 1e-4 * s.optimal_length,
+                "{planner}: {length} vs {}",
+                s.optimal_length
+            );
+            let w = waypoints(&v);
+            // Moving AI (x, y from the top) is the world point (x + 0.5, height - y - 0.5).
+            assert_eq!(
+                w[0],
+                Point::new(sx as f64 + 0.5, height as f64 - sy as f64 - 0.5)
+            );
+            assert_eq!(*w.last().unwrap(), grid.geometry().cell_center(s.goal));
+            assert!(w.windows(2).all(|p| grid.segment_free(p[0], p[1])));
+            assert!(v["expansions"].as_u64().unwrap() >= 1);
+            assert!(v["time_ms"].as_f64().unwrap() >= 0.0);
+        }
+    }
+}
+
+#[test]
+fn map_toml_with_every_graph_planner() {
+    let path = repo("fixtures/maps/ch2-u-shape.toml");
+    let map = Map::load(&path).unwrap();
+    let checker = map.shape_checker().unwrap();
+    let mut lengths = Vec::new();
+    for planner in ["astar", "jps", "dijkstra", "theta-star", "lazy-theta-star"] {
+        let o = plan(&[path.to_str().unwrap(), "--planner", planner, "--json"]);
+        let v = json(&o);
+        let w = waypoints(&v);
+        assert_eq!(w[0], Point::new(0.0, 0.0));
+        assert_eq!(*w.last().unwrap(), Point::new(49.0, 99.0));
+        for p in w.windows(2) {
+            assert!(map.grid().segment_free(p[0], p[1]), "{planner}: {p:?}");
+            assert!(checker.segment_free(p[0], p[1]), "{planner}: {p:?}");
+        }
+        lengths.push(v["length"].as_f64().unwrap());
+    }
+    // The straight line is 110.46 m; detours around the U are longer. JPS and Dijkstra
+    // match A*'s 8-connected optimum only without the map file's connection distance.
+    assert!(lengths.iter().all(|&l| l > 110.46));
+    assert!(lengths[3] < lengths[1] && lengths[4] < lengths[1]);
+}
+
+#[test]
+fn param_overrides_the_map_file() {
+    let path = repo("fixtures/maps/ch2-u-shape.toml");
+    let run = |extra: &[&str]| {
+        let mut args = vec![path.to_str().unwrap(), "--json"];
+        args.extend_from_slice(extra);
+        json(&plan(&args))["length"].as_f64().unwrap()
+    };
+    // The file sets A*'s connection distance to 10 m (Table 2.1); 0 gives plain 8-connected
+    // moves, which JPS also finds.
+    let long_moves = run(&[]);
+    let octile = run(&["--param", "connection_distance=0"]);
+    let jps = run(&["--planner", "jps"]);
+    assert!(long_moves < octile - 1.0, "{long_moves} vs {octile}");
+    assert!((octile - jps).abs() < 1e-9);
+}
+
+#[test]
+fn text_output() {
+    let o = plan(&[
+        repo("fixtures/maps/ch2-two-obstacles.toml")
+            .to_str()
+            .unwrap(),
+        "--planner",
+        "jps",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    for field in [
+        "planner     jps",
+        "length",
+        " m\n",
+        "time",
+        " ms\n",
+        "expansions",
+        "waypoints",
+    ] {
+        assert!(text.contains(field), "{field:?} missing in {text}");
+    }
+}
+
+#[test]
+fn svg_drawing() {
+    let dir = temp_dir();
+    let out = dir.join("u.svg");
+    let o = plan(&[
+        repo("fixtures/maps/ch2-u-shape.toml").to_str().unwrap(),
+        "--planner",
+        "theta-star",
+        "--svg",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let svg = std::fs::read_to_string(&out).unwrap();
+    assert!(svg.starts_with("<svg"));
+    assert!(svg.contains("theta-star"));
+    assert!(svg.contains("polyline") || svg.contains("<path"));
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+fn write_map(dir: &Path, rows: &[&str]) -> PathBuf {
+    let path = dir.join("wall.map");
+    let text = format!(
+        "type octile\nheight {}\nwidth {}\nmap\n{}\n",
+        rows.len(),
+        rows[0].len(),
+        rows.join("\n")
+    );
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn no_path_and_budget_are_exit_code_1() {
+    let dir = temp_dir();
+    let map = write_map(&dir, &["..@..", "..@..", "..@.."]);
+    let o = plan(&[map.to_str().unwrap(), "--start", "0,0", "--goal", "4,2"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("no path"), "{}", stderr(&o));
+    assert!(stdout(&o).is_empty());
+    let open = write_map(&dir, &[".....", ".....", "....."]);
+    let o = plan(&[
+        open.to_str().unwrap(),
+        "--start",
+        "0,0",
+        "--goal",
+        "4,2",
+        "--param",
+        "max_expansions=2",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("budget"), "{}", stderr(&o));
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn bad_input_is_exit_code_2() {
+    let dir = temp_dir();
+    let map = write_map(&dir, &["..@..", ".....", "....."]);
+    let m = map.to_str().unwrap();
+    let png = dir.join("map.png");
+    let u = repo("fixtures/maps/ch2-u-shape.toml");
+    let u = u.to_str().unwrap();
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["missing.toml"], "missing.toml"),
+        (vec![u, "--planner", "a-star"], "unknown planner"),
+        (vec![u, "--param", "bogus=1"], "no parameter"),
+        (vec![u, "--param", "connectivity=6"], "4 or 8"),
+        (
+            vec![u, "--param", "heuristic_weight=-1"],
+            "heuristic_weight",
+        ),
+        (vec![u, "--param", "connectivity"], "name=value"),
+        (vec![u, "--start", "-5,0"], "outside the map"),
+        (vec![u, "--start", "0,x"], "finite number"),
+        (vec![m, "--start", "0,0"], "no goal"),
+        (
+            vec![m, "--start", "0.5,0", "--goal", "4,2"],
+            "Moving AI cell",
+        ),
+        (vec![m, "--start", "0,9", "--goal", "4,2"], "Moving AI cell"),
+        // Moving AI (2, 0) is the blocked cell in the top row.
+        (vec![m, "--start", "2,0", "--goal", "4,2"], "blocked"),
+        (vec![png.to_str().unwrap()], "unknown format"),
+    ];
+    for (args, message) in cases {
+        let o = plan(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(message), "{args:?}: {}", stderr(&o));
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn ros_map_yaml_in_metres() {
+    let dir = temp_dir();
+    // 8 x 4 pixels at 0.5 m; a wall in column 3 except the top row; 254 free, 0 occupied.
+    let (w, h) = (8usize, 4usize);
+    let mut pgm = format!("P5\n{w} {h}\n255\n").into_bytes();
+    for row in 0..h {
+        for col in 0..w {
+            pgm.push(if col == 3 && row > 0 { 0 } else { 254 });
+        }
+    }
+    std::fs::write(dir.join("map.pgm"), pgm).unwrap();
+    let yaml = dir.join("map.yaml");
+    std::fs::write(
+        &yaml,
+        "image: map.pgm\nresolution: 0.5\norigin: [10.0, 20.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n",
+    )
+    .unwrap();
+    let o = plan(&[
+        yaml.to_str().unwrap(),
+        "--start",
+        "10.25,20.25",
+        "--goal",
+        "13.75,20.25",
+        "--json",
+    ]);
+    let v = json(&o);
+    let wps = waypoints(&v);
+    assert_eq!(wps[0], Point::new(10.25, 20.25));
+    assert_eq!(*wps.last().unwrap(), Point::new(13.75, 20.25));
+    // Around the wall through the top row (image row 0 is the north edge), without cutting
+    // the wall's corners: cell (0,0) to (2,3) is 1 + 2 sqrt 2, across the gap 2, down to
+    // (7,0) 3 sqrt 2; half-metre cells.
+    let expected = 0.5 * (3.0 + 5.0 * std::f64::consts::SQRT_2);
+    assert!(
+        (v["length"].as_f64().unwrap() - expected).abs() < 1e-9,
+        "{v}"
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}
