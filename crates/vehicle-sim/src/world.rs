@@ -44,6 +44,9 @@ struct Prepared {
     radius: Real,
     min: Point,
     max: Point,
+    /// Whether the box's corner span can beat the circle's cone: only when the bounding
+    /// circle is about as large as the box's own circumcircle (axis-aligned boxes, walls).
+    use_corners: bool,
 }
 
 impl std::fmt::Debug for Prepared {
@@ -133,6 +136,7 @@ impl World {
             .map_err(|source| SimError::Obstacle { index, source })?;
         let sphere = shape.compute_bounding_sphere(&iso);
         let aabb = shape.compute_aabb(&iso);
+        let half_diagonal = (aabb.maxs - aabb.mins).norm() / 2.0;
         self.prepared.push(Prepared {
             iso,
             shape,
@@ -140,6 +144,7 @@ impl World {
             radius: sphere.radius(),
             min: aabb.mins,
             max: aabb.maxs,
+            use_corners: sphere.radius() >= 0.9 * half_diagonal,
         });
         self.obstacles.push(obstacle);
         self.known.push(known);
@@ -238,7 +243,7 @@ impl World {
                 } else {
                     (Real::NEG_INFINITY, Real::INFINITY)
                 };
-                if !inside_box {
+                if !inside_box && (p.use_corners || d <= p.radius) {
                     // Outside a convex box its corners span less than a half turn around
                     // the direction to the circle centre.
                     let (mut clo, mut chi) = (Real::INFINITY, Real::NEG_INFINITY);
