@@ -3,15 +3,15 @@
 //! # CSV columns
 //!
 //! One header row, then one row per record. Frame and units as the [`grid`] crate: x east, y
-//! north, metres, seconds; headings in radians counter-clockwise from east unless the column
-//! name says `_deg` (compass degrees, 0 = north, clockwise, as MOOS-IvP's NAV_HEADING).
+//! north, metres, seconds; headings in radians counter-clockwise from east (`_rad`), except
+//! `heading_compass_deg`: compass degrees, 0 = north, clockwise, as MOOS-IvP's NAV_HEADING.
 //!
 //! | column | unit | meaning | on read |
 //! | --- | --- | --- | --- |
 //! | `t` | s | time since launch, non-decreasing | required |
 //! | `x`, `y` | m | true position (for a real run: the best position estimate) | required |
-//! | `heading_rad` | rad | true heading, CCW from east, (-pi, pi] | this or `heading_deg` |
-//! | `heading_deg` | deg | the same heading in compass degrees [0, 360) | used if `heading_rad` is absent |
+//! | `heading_rad` | rad | true heading, CCW from east, (-pi, pi] | this or `heading_compass_deg` |
+//! | `heading_compass_deg` | deg | the same heading in compass degrees [0, 360), 0 = north, clockwise (MOOS NAV_HEADING) | used if `heading_rad` is absent |
 //! | `speed` | m/s | speed over ground | required |
 //! | `surge`, `sway` | m/s | body velocity through the water (sway to port) | optional |
 //! | `yaw_rate` | rad/s | CCW | optional |
@@ -41,7 +41,7 @@ pub const COLUMNS: [&str; 23] = [
     "x",
     "y",
     "heading_rad",
-    "heading_deg",
+    "heading_compass_deg",
     "speed",
     "surge",
     "sway",
@@ -366,7 +366,7 @@ impl TrajectoryLog {
     ///
     /// ```
     /// use vehicle_sim::{LogError, TrajectoryLog};
-    /// let log = TrajectoryLog::read_csv("t,x,y,heading_deg,speed\n0,0,0,90,1\n1,1,0,90,1\n".as_bytes())?;
+    /// let log = TrajectoryLog::read_csv("t,x,y,heading_compass_deg,speed\n0,0,0,90,1\n1,1,0,90,1\n".as_bytes())?;
     /// assert_eq!(log.records.len(), 2);
     /// assert!(log.records[0].heading.abs() < 1e-12); // compass 90 = east = yaw 0
     /// let err = TrajectoryLog::read_csv("t,x,y,heading_rad,speed\n0,0,NaN,0,1\n".as_bytes());
@@ -395,7 +395,7 @@ impl TrajectoryLog {
             };
         let req = |name: &'static str| cols.get(name).copied().ok_or_else(|| missing(name, None));
         let (ct, cx, cy, cs) = (req("t")?, req("x")?, req("y")?, req("speed")?);
-        let heading = match (cols.get("heading_rad"), cols.get("heading_deg")) {
+        let heading = match (cols.get("heading_rad"), cols.get("heading_compass_deg")) {
             (Some(&i), _) => (i, false),
             (None, Some(&i)) => (i, true),
             (None, None) => return Err(missing("heading_rad", None)),

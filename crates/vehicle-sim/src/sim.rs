@@ -271,6 +271,19 @@ impl Simulation {
         config.validate()?;
         vehicle.validate()?;
         let model = VehicleModel::new(&vehicle.model)?;
+        // RK4 on the rigid-body states is stable for |lambda dt| < 2.78; keeping dt below the
+        // fastest surge/yaw time constant also keeps it accurate.
+        let tau = model.fastest_time_constant();
+        if config.dt > tau {
+            return Err(SimError::invalid(
+                "sim.dt",
+                config.dt,
+                &format!(
+                    "must be at most the vehicle's fastest time constant, {tau:.3} s, for a \
+                     stable and accurate integration"
+                ),
+            ));
+        }
         let lidar = vehicle.lidar.as_ref().map(RangeSensor::lidar).transpose()?;
         let ultrasonic = vehicle
             .ultrasonic

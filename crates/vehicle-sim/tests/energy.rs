@@ -133,3 +133,51 @@ fn warning_then_empty_then_the_vehicle_stops() {
     assert!(out.final_state.surge.abs() < 0.01);
     assert!(out.final_state.thrust_port.abs() < 1e-6);
 }
+
+#[test]
+fn remus_endurance_at_survey_speed_is_about_a_day() {
+    // Case study V: the REMUS 100 surveys at 1 m/s with an endurance of about 24 h. Fly a
+    // long line at 1 m/s on 5 % of the battery and scale the time to empty up.
+    use vehicle_sim::{LineOfSight, LosParams, NavSensorParams, SimConfig, VehicleConfig};
+    let mut v = VehicleConfig::remus100();
+    v.battery.initial_charge = 0.05;
+    v.nav = NavSensorParams::exact();
+    let sim = Simulation::new(
+        SimConfig {
+            dt: 0.1,
+            control_period: 1.0,
+            log_period: 10.0,
+            max_time: 6000.0,
+            ..SimConfig::default()
+        },
+        v,
+        World::new(),
+    )
+    .unwrap();
+    let line = LineOfSight::new(
+        vec![grid::Point::new(0.0, 0.0), grid::Point::new(100_000.0, 0.0)],
+        LosParams {
+            speed: 1.0,
+            lookahead: 20.0,
+            ..LosParams::default()
+        },
+    )
+    .unwrap();
+    let out = sim.run(Box::new(line)).unwrap();
+    let empty = out
+        .log
+        .events
+        .iter()
+        .find(|e| e.kind == EventKind::BatteryEmpty)
+        .expect("battery runs out")
+        .t;
+    let endurance_h = empty / 0.05 / 3600.0;
+    assert!((22.0..26.0).contains(&endurance_h), "{endurance_h} h");
+    // It went about 1 m/s the whole time.
+    let x_at_empty = out.log.records.iter().rfind(|r| r.t <= empty).unwrap().x;
+    assert!(
+        (x_at_empty / empty - 1.0).abs() < 0.02,
+        "{} m in {empty} s",
+        x_at_empty
+    );
+}

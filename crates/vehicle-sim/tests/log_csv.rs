@@ -40,7 +40,7 @@ fn csv_round_trip_is_exact() {
 
 #[test]
 fn minimal_real_log_with_compass_headings_and_extra_columns() {
-    let csv = "t,x,y,heading_deg,speed,depth\n0,0,0,0,1,5\n0.5,0,0.5,90,1,5\n0.5,0.1,0.5,180,1,5\n";
+    let csv = "t,x,y,heading_compass_deg,speed,depth\n0,0,0,0,1,5\n0.5,0,0.5,90,1,5\n0.5,0.1,0.5,180,1,5\n";
     let log = TrajectoryLog::read_csv(csv.as_bytes()).unwrap();
     assert_eq!(log.records.len(), 3);
     let yaw: Vec<f64> = log.records.iter().map(|r| r.heading).collect();

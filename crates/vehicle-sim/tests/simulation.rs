@@ -307,6 +307,19 @@ fn invalid_configuration_is_an_error() {
         e.to_string(),
         "invalid sim.control_period = 0.015: must be a whole multiple of dt = 0.01"
     );
+    let coarse = SimConfig {
+        dt: 1.0,
+        control_period: 1.0,
+        log_period: 1.0,
+        ..SimConfig::default()
+    };
+    let e = Simulation::new(coarse, quiet_tupps(), World::new()).unwrap_err();
+    assert!(
+        e.to_string().starts_with(
+            "invalid sim.dt = 1: must be at most the vehicle's fastest time constant, 0.5"
+        ),
+        "{e}"
+    );
     let bad = SimConfig {
         dt: -1.0,
         ..SimConfig::default()
