@@ -50,9 +50,11 @@
 
 pub mod alog;
 mod error;
+pub mod evaluate;
 pub mod metrics;
 pub mod mission;
 mod param;
+pub mod run;
 pub mod scenario;
 mod score;
 mod sha256;
@@ -61,6 +63,7 @@ mod track;
 pub use error::PerformError;
 pub use mission::{Mission, MissionNode, Task, TaskKind, TaskSignature, Transition};
 pub use param::{Param, ParamSampler, derive_seed};
+pub use run::{RunOptions, RunResult, RunSet, run};
 pub use scenario::{MetricValue, Scenario};
 pub use score::{
     RollUp, RollUpWarning, RolledNode, SCORE_MAX, SCORE_MIN, Score, ScoreNode, ScoreNodeKind,

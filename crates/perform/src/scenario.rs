@@ -72,8 +72,10 @@
 //! goal = [17.0, 6.0]              # transit: goal (parameters) ...
 //! waypoints = [[x, y], ...]       # ... or a waypoint list (parameters)
 //! goal_tolerance = 0.3            # m (default 0.5)
-//! survey = { origin = [2.0, 2.0], size = [10.0, 8.0], spacing = 1.0, angle = 0.0,
-//!            tolerance = 0.5, min_coverage = 0.9 }   # survey: lawnmower box (rad, m)
+//! survey = { center = [8.0, 6.0], length = 10.0, width = 8.0, heading = 0.0, spacing = 1.0,
+//!            turn = { kind = "direct" }, start_left = false, tolerance = 0.25,
+//!            min_coverage = 0.9, planned = true }    # survey: a vehicle-sim lawnmower box;
+//!                                 # legs planned by the autonomy unless planned = false
 //! station = [x, y]                # station-keep: station, and
 //! zone_radius = 5.0               #   zone that starts the measurement (m)
 //! hold = 60.0                     #   seconds to hold after entering
@@ -111,9 +113,11 @@ use crate::mission::{END, Mission, START, Task, TaskKind, Transition};
 use crate::score::{Score, WeightPolicy};
 use crate::{Param, PerformError};
 use grid::{Map, Obstacle};
+use it2fuzzy::System;
 use serde::Deserialize;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use toml::Spanned;
 
 /// The scenario format version this crate reads.
@@ -193,17 +197,44 @@ pub enum FisSource {
     Inline(toml::Table),
 }
 
-/// How a scored item gets its score.
+/// A fuzzy input bound to a metric.
 #[derive(Clone, Debug, PartialEq)]
+pub struct InputBinding {
+    /// The fuzzy system's input.
+    pub input: String,
+    /// Its index in the system's inputs.
+    pub index: usize,
+    /// The metric feeding it.
+    pub metric: String,
+    /// `[lo, hi]`: the metric's range that maps linearly onto the input's domain (the
+    /// dissertation's re-scaled distance sets of Case Study IV, figures 8.2-8.3). Mapping the
+    /// value is the same as stretching every set of the input onto `[lo, hi]`.
+    pub rescale: Option<[f64; 2]>,
+}
+
+impl InputBinding {
+    /// The crisp value the fuzzy input receives for metric value `v` (rescaled if asked).
+    pub fn input_value(&self, v: f64, domain: [f64; 2]) -> f64 {
+        match self.rescale {
+            None => v,
+            Some([lo, hi]) => domain[0] + (v - lo) * (domain[1] - domain[0]) / (hi - lo),
+        }
+    }
+}
+
+/// How a scored item gets its score.
+#[derive(Clone, Debug)]
 pub enum ScoreSpec {
     /// An interval type-2 fuzzy system whose inputs are bound to metrics.
     Fuzzy {
-        /// The system.
+        /// The loaded system.
+        system: Arc<System>,
+        /// Where it came from.
         source: FisSource,
-        /// `(fuzzy input, metric)` pairs.
-        inputs: Vec<(String, String)>,
-        /// The output to use; `None` = the first.
-        output: Option<String>,
+        /// One binding per input of the system, in input order.
+        inputs: Vec<InputBinding>,
+        /// Index of the output used.
+        output: usize,
     },
     /// 10 if the boolean metric is true, 0 if false.
     Binary {
@@ -215,7 +246,7 @@ pub enum ScoreSpec {
 }
 
 /// A scored (sub)task or objective: its weight, score and the values the test engineer gives.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct ScoredItem {
     /// Name in tables and reports.
     pub name: String,
@@ -236,24 +267,48 @@ impl ScoredItem {
     }
 }
 
-/// A lawnmower survey box.
+/// A lawnmower survey box, in the terms of vehicle-sim's lawnmower generator.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SurveySpec {
-    /// South-west corner of the box before rotation, m (parameters).
-    pub origin: [Param; 2],
-    /// Box size `[along the lines, across]`, m (parameters).
-    pub size: [Param; 2],
+    /// Centre of the box, m (parameters).
+    pub center: [Param; 2],
+    /// Extent along the lines, m (parameter).
+    pub length: Param,
+    /// Extent across the lines, m (parameter).
+    pub width: Param,
+    /// Direction of the first line, rad counter-clockwise from east (default 0).
+    #[serde(default)]
+    pub heading: f64,
     /// Line spacing, m.
     pub spacing: f64,
-    /// Direction of the lines, rad counter-clockwise from east (default 0).
+    /// Turn style between lines (vehicle-sim's `TurnStyle`; default direct).
     #[serde(default)]
-    pub angle: f64,
+    pub turn: vehicle_sim::TurnStyle,
+    /// Start on the left-hand side of the box (default false).
+    #[serde(default)]
+    pub start_left: bool,
     /// A line is flown when the track stays within this many metres of it (default: a
     /// quarter of the spacing).
     pub tolerance: Option<f64>,
     /// Share of a line's length that must be flown within tolerance (default 0.9).
     pub min_coverage: Option<f64>,
+    /// Plan each leg between survey waypoints with the autonomy's planner (default true);
+    /// false follows the lines with vehicle-sim's line-of-sight guidance.
+    #[serde(default = "yes")]
+    pub planned: bool,
+}
+
+impl SurveySpec {
+    /// The line tolerance in force.
+    pub fn tolerance(&self) -> f64 {
+        self.tolerance.unwrap_or(0.25 * self.spacing)
+    }
+
+    /// The minimum coverage in force.
+    pub fn min_coverage(&self) -> f64 {
+        self.min_coverage.unwrap_or(0.9)
+    }
 }
 
 /// A task's geometry and limits, by kind.
@@ -290,7 +345,7 @@ pub struct TaskGeometry {
 }
 
 /// One mission task as the scenario describes it.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct TaskSpec {
     /// Scoring group, if any.
     pub group: Option<String>,
@@ -301,7 +356,7 @@ pub struct TaskSpec {
 }
 
 /// An objective spanning the whole run.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct ObjectiveSpec {
     /// Scoring group, if any.
     pub group: Option<String>,
@@ -338,13 +393,14 @@ pub enum Guidance {
     Planner {
         /// Registry name.
         planner: String,
-        /// Parameters as text, for the registry.
-        params: BTreeMap<String, String>,
+        /// Parameters, as the registry's `build_from_table` takes them.
+        params: toml::Table,
     },
-    /// A scripted path (the dissertation's "generic planner").
+    /// Scripted paths by task name (the dissertation's "generic planner"); tasks without
+    /// one are flown straight between their points.
     Scripted {
-        /// Waypoints, m.
-        waypoints: Vec<[f64; 2]>,
+        /// Path per task, m.
+        paths: BTreeMap<String, Vec<[f64; 2]>>,
     },
 }
 
@@ -355,15 +411,26 @@ pub struct AutonomySpec {
     pub name: String,
     /// What it plans with.
     pub guidance: Guidance,
+    /// Cruise speed this autonomy commands, m/s (`None`: the vehicle's).
+    pub speed: Option<f64>,
     /// Whether to replan around detected obstacles.
     pub replan: bool,
+    /// Metric values the test engineer gives for this autonomy's runs, by task (or
+    /// objective) name; they override measured ones (section 8.2: "the average speed input
+    /// is arbitrarily given the same values for each algorithm").
+    pub given: BTreeMap<String, BTreeMap<String, MetricValue>>,
 }
+
+/// vehicle-sim's preset vehicles by scenario name.
+pub const VEHICLE_MODELS: [&str; 4] = ["tupps", "tupps-v2", "survey-asv", "remus100"];
 
 /// The vehicle and its starting state.
 #[derive(Clone, Debug, PartialEq)]
 pub struct VehicleSpec {
-    /// vehicle-sim preset name.
+    /// vehicle-sim preset name (one of [`VEHICLE_MODELS`]).
     pub model: String,
+    /// The preset with the scenario's `[vehicle.config]` overrides applied.
+    pub config: vehicle_sim::VehicleConfig,
     /// Start position (parameters); `None` = the map's start.
     pub start: Option<[Param; 2]>,
     /// Start heading, rad (parameter).
@@ -397,7 +464,7 @@ pub struct FastSpec {
     /// Time limit, s.
     pub time_limit: Option<f64>,
     /// Planner parameter overrides per autonomy name.
-    pub params: BTreeMap<String, BTreeMap<String, String>>,
+    pub params: BTreeMap<String, toml::Table>,
 }
 
 /// A transition's run-time trigger.
@@ -547,7 +614,8 @@ fn yes() -> bool {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawVehicle {
-    model: Option<String>,
+    model: Option<Spanned<String>>,
+    config: Option<Spanned<toml::Table>>,
     start: Option<[Param; 2]>,
     heading: Option<Param>,
     battery: Option<Spanned<Param>>,
@@ -586,9 +654,12 @@ struct RawAutonomy {
     planner: Option<Spanned<String>>,
     #[serde(default)]
     params: toml::Table,
-    waypoints: Option<Vec<[f64; 2]>>,
+    paths: Option<BTreeMap<String, Vec<[f64; 2]>>>,
+    speed: Option<Spanned<f64>>,
     #[serde(default = "yes")]
     replan: bool,
+    #[serde(default)]
+    given: BTreeMap<String, BTreeMap<String, Spanned<toml::Value>>>,
 }
 
 #[derive(Deserialize)]
@@ -650,7 +721,9 @@ struct RawItem {
 struct RawScore {
     fis: Option<Spanned<toml::Value>>,
     inputs: Option<Spanned<BTreeMap<String, Spanned<String>>>>,
-    output: Option<String>,
+    output: Option<Spanned<String>>,
+    #[serde(default)]
+    rescale: BTreeMap<String, Spanned<[f64; 2]>>,
     binary: Option<Spanned<String>>,
     prior: Option<Spanned<f64>>,
     lower: Option<f64>,
@@ -788,8 +861,32 @@ impl Locator<'_> {
         let current = raw.current.as_ref().map(|c| c.velocity);
         let sim = self.sim(raw.sim.as_ref())?;
         let fast = self.fast(raw.fast.as_ref())?;
-        let autonomies = self.autonomies(&raw.autonomy)?;
-        for name in fast.params.keys() {
+        let item_names: Vec<String> = raw
+            .tasks
+            .iter()
+            .map(|t| t.get_ref().name.get_ref().clone())
+            .chain(
+                raw.objectives
+                    .iter()
+                    .map(|o| o.get_ref().name.get_ref().clone()),
+            )
+            .collect();
+        let autonomies = self.autonomies(&raw.autonomy, &item_names)?;
+        for (name, over) in &fast.params {
+            if let Some(Guidance::Planner { planner, params }) = autonomies
+                .iter()
+                .find(|a| &a.name == name)
+                .map(|a| &a.guidance)
+            {
+                let mut merged = params.clone();
+                merged.extend(over.iter().map(|(k, v)| (k.clone(), v.clone())));
+                if let Err(e) = planners::registry::build_from_table(planner, &merged) {
+                    let at = raw.fast.as_ref().map(|f| f.span().start);
+                    return Err(
+                        self.error_at(at, format!("fast.params.{name}: {}", error_chain(&e)))
+                    );
+                }
+            }
             if !autonomies.iter().any(|a| &a.name == name) {
                 let at = raw.fast.as_ref().map(|f| f.span().start);
                 return Err(self.error_at(
@@ -1112,6 +1209,7 @@ impl Locator<'_> {
         let Some(v) = raw else {
             return Ok(VehicleSpec {
                 model: "tupps".into(),
+                config: vehicle_sim::VehicleConfig::tupps(),
                 start: None,
                 heading: Param::Value(0.0),
                 battery: Param::Value(1.0),
@@ -1159,8 +1257,46 @@ impl Locator<'_> {
         let position_uncertainty = self
             .non_negative(&vr.position_uncertainty, "vehicle.position_uncertainty")?
             .unwrap_or(0.0);
+        let model = vr
+            .model
+            .as_ref()
+            .map_or_else(|| "tupps".to_string(), |m| m.get_ref().clone());
+        let preset = match model.as_str() {
+            "tupps" => vehicle_sim::VehicleConfig::tupps(),
+            "tupps-v2" => vehicle_sim::VehicleConfig::tupps_v2(),
+            "survey-asv" => vehicle_sim::VehicleConfig::survey_asv(),
+            "remus100" => vehicle_sim::VehicleConfig::remus100(),
+            other => {
+                let at = vr.model.as_ref().map(|m| m.span().start);
+                return Err(self.error_at(
+                    at,
+                    format!(
+                        "unknown vehicle model {other:?}; known: {}",
+                        VEHICLE_MODELS.join(", ")
+                    ),
+                ));
+            }
+        };
+        let config = match &vr.config {
+            None => preset,
+            Some(over) => {
+                let mut base = toml::Table::try_from(&preset)
+                    .map_err(|e| self.at(over, format!("vehicle.config: {e}")))?;
+                merge_tables(&mut base, over.get_ref());
+                let c: vehicle_sim::VehicleConfig =
+                    toml::Value::Table(base)
+                        .try_into()
+                        .map_err(|e: toml::de::Error| {
+                            self.at(over, format!("vehicle.config: {}", e.message().trim_end()))
+                        })?;
+                c.validate()
+                    .map_err(|e| self.at(over, format!("vehicle.config: {e}")))?;
+                c
+            }
+        };
         Ok(VehicleSpec {
-            model: vr.model.clone().unwrap_or_else(|| "tupps".into()),
+            model,
+            config,
             start: vr.start,
             heading,
             battery,
@@ -1213,15 +1349,30 @@ impl Locator<'_> {
             dt: rr.dt,
             log_interval: rr.log_interval,
             time_limit: rr.time_limit,
-            params: rr
-                .params
-                .iter()
-                .map(|(k, t)| (k.clone(), table_to_text(t)))
-                .collect(),
+            params: rr.params.clone(),
         })
     }
 
-    fn autonomies(&self, raw: &[Spanned<RawAutonomy>]) -> Result<Vec<AutonomySpec>, PerformError> {
+    fn metric_value(&self, k: &str, v: &Spanned<toml::Value>) -> Result<MetricValue, PerformError> {
+        match v.get_ref() {
+            toml::Value::Float(f) if f.is_finite() => Ok(MetricValue::Number(*f)),
+            toml::Value::Integer(i) => Ok(MetricValue::Number(*i as f64)),
+            toml::Value::Boolean(b) => Ok(MetricValue::Bool(*b)),
+            toml::Value::String(s) => Ok(MetricValue::Term(s.clone())),
+            other => Err(self.at(
+                v,
+                format!(
+                    "given {k:?} must be a finite number, a boolean or a linguistic term, got {other}"
+                ),
+            )),
+        }
+    }
+
+    fn autonomies(
+        &self,
+        raw: &[Spanned<RawAutonomy>],
+        task_names: &[String],
+    ) -> Result<Vec<AutonomySpec>, PerformError> {
         let mut out: Vec<AutonomySpec> = Vec::with_capacity(raw.len());
         for a in raw {
             let ar = a.get_ref();
@@ -1229,47 +1380,97 @@ impl Locator<'_> {
             if out.iter().any(|x| x.name == name) {
                 return Err(self.at(&ar.name, format!("duplicate autonomy name {name:?}")));
             }
-            let guidance = match (&ar.planner, &ar.waypoints) {
-                (Some(p), None) => Guidance::Planner {
-                    planner: p.get_ref().clone(),
-                    params: table_to_text(&ar.params),
-                },
-                (None, Some(w)) => {
-                    if w.is_empty() || w.iter().flatten().any(|v| !v.is_finite()) {
-                        return Err(self.at(
-                            a,
-                            format!("autonomy {name:?}: waypoints must be finite and non-empty"),
-                        ));
+            let guidance = match (&ar.planner, &ar.paths) {
+                (Some(p), None) => {
+                    let entry = planners::registry::entry(p.get_ref())
+                        .map_err(|e| self.at(p, format!("autonomy {name:?}: {e}")))?;
+                    entry.build_from_table(&ar.params).map_err(|e| {
+                        self.at(a, format!("autonomy {name:?}: {}", error_chain(&e)))
+                    })?;
+                    Guidance::Planner {
+                        planner: p.get_ref().clone(),
+                        params: ar.params.clone(),
+                    }
+                }
+                (None, Some(paths)) => {
+                    for (task, w) in paths {
+                        if task_names.iter().all(|t| t != task) {
+                            return Err(self.at(
+                                a,
+                                format!(
+                                    "autonomy {name:?}: paths names task {task:?}; {}",
+                                    unknown("task", task, task_names)
+                                        .trim_start_matches("unknown task ")
+                                ),
+                            ));
+                        }
+                        if w.is_empty() || w.iter().flatten().any(|v| !v.is_finite()) {
+                            return Err(self.at(
+                                a,
+                                format!("autonomy {name:?}: the path of {task:?} must be finite and non-empty"),
+                            ));
+                        }
                     }
                     if !ar.params.is_empty() {
                         return Err(self.at(
                             a,
-                            format!("autonomy {name:?}: a scripted path takes no planner params"),
+                            format!(
+                                "autonomy {name:?}: a scripted autonomy takes no planner params"
+                            ),
                         ));
                     }
                     Guidance::Scripted {
-                        waypoints: w.clone(),
+                        paths: paths.clone(),
                     }
                 }
                 (Some(_), Some(_)) => {
                     return Err(self.at(
                         a,
                         format!(
-                            "autonomy {name:?}: give either `planner` or `waypoints`, not both"
+                            "autonomy {name:?}: give either `planner` or scripted `paths`, not both"
                         ),
                     ));
                 }
                 (None, None) => {
                     return Err(self.at(
                         a,
-                        format!("autonomy {name:?}: needs a `planner` (with `params`) or scripted `waypoints`"),
+                        format!("autonomy {name:?}: needs a `planner` (with `params`) or scripted `paths`"),
                     ));
                 }
             };
+            let speed = match &ar.speed {
+                None => None,
+                Some(v) if v.get_ref().is_finite() && *v.get_ref() > 0.0 => Some(*v.get_ref()),
+                Some(v) => {
+                    return Err(self.at(
+                        v,
+                        format!("autonomy speed must be > 0 m/s, got {}", v.get_ref()),
+                    ));
+                }
+            };
+            let mut given = BTreeMap::new();
+            for (task, values) in &ar.given {
+                if task_names.iter().all(|t| t != task) {
+                    return Err(self.at(
+                        a,
+                        format!(
+                            "autonomy {name:?}: given names {task:?}, which is not a task or objective; known: {}",
+                            task_names.join(", ")
+                        ),
+                    ));
+                }
+                let mut m = BTreeMap::new();
+                for (k, v) in values {
+                    m.insert(k.clone(), self.metric_value(k, v)?);
+                }
+                given.insert(task.clone(), m);
+            }
             out.push(AutonomySpec {
                 name,
                 guidance,
+                speed,
                 replan: ar.replan,
+                given,
             });
         }
         Ok(out)
@@ -1322,21 +1523,7 @@ impl Locator<'_> {
     ) -> Result<ScoredItem, PerformError> {
         let mut given_values = BTreeMap::new();
         for (k, v) in given {
-            let value = match v.get_ref() {
-                toml::Value::Float(f) if f.is_finite() => MetricValue::Number(*f),
-                toml::Value::Integer(i) => MetricValue::Number(*i as f64),
-                toml::Value::Boolean(b) => MetricValue::Bool(*b),
-                toml::Value::String(s) => MetricValue::Term(s.clone()),
-                other => {
-                    return Err(self.at(
-                        v,
-                        format!(
-                            "given {k:?} must be a finite number, a boolean or a linguistic term, got {other}"
-                        ),
-                    ));
-                }
-            };
-            given_values.insert(k.clone(), value);
+            given_values.insert(k.clone(), self.metric_value(k, v)?);
         }
         let mut visible = inherited.clone();
         visible.extend(given_values.iter().map(|(k, v)| (k.clone(), v.clone())));
@@ -1437,7 +1624,7 @@ impl Locator<'_> {
             names
         };
         if let Some(fis) = &r.fis {
-            let source = match fis.get_ref() {
+            let (source, system) = match fis.get_ref() {
                 toml::Value::String(rel) => {
                     let path = self.resolve(rel);
                     if !path.exists() {
@@ -1447,9 +1634,21 @@ impl Locator<'_> {
                         ));
                     }
                     referenced.push(path.clone());
-                    FisSource::File(path)
+                    let system = System::from_path(&path)
+                        .map_err(|e| self.at(fis, format!("cannot load the fuzzy system: {e}")))?;
+                    (FisSource::File(path), system)
                 }
-                toml::Value::Table(t) => FisSource::Inline(t.clone()),
+                toml::Value::Table(t) => {
+                    let system: System = toml::Value::Table(t.clone()).try_into().map_err(
+                        |e: toml::de::Error| {
+                            self.at(
+                                fis,
+                                format!("inline fuzzy system: {}", e.message().trim_end()),
+                            )
+                        },
+                    )?;
+                    (FisSource::Inline(t.clone()), system)
+                }
                 other => {
                     return Err(self.at(
                         fis,
@@ -1460,35 +1659,115 @@ impl Locator<'_> {
                     ));
                 }
             };
+            let input_names: Vec<String> = system
+                .inputs()
+                .iter()
+                .map(|v| v.name().to_string())
+                .collect();
             let Some(inputs) = &r.inputs else {
                 return Err(self.at(
                     s,
-                    "a fuzzy score needs `inputs = { fis_input = \"metric\", ... }`",
+                    format!(
+                        "a fuzzy score needs `inputs = {{ fis_input = \"metric\", ... }}` for the inputs {}",
+                        input_names.join(", ")
+                    ),
                 ));
             };
-            let mut pairs = Vec::new();
+            let mut bindings: Vec<Option<InputBinding>> = vec![None; input_names.len()];
             for (input, metric) in inputs.get_ref() {
+                let Some(index) = system.input_index(input) else {
+                    return Err(self.at(
+                        metric,
+                        format!(
+                            "metric {:?} is bound to {input:?}, which is not an input of fuzzy system {:?}; its inputs are {}",
+                            metric.get_ref(),
+                            system.name(),
+                            input_names.join(", ")
+                        ),
+                    ));
+                };
                 if !known_metric(metric.get_ref()) {
                     return Err(
                         self.at(metric, unknown("metric", metric.get_ref(), &metric_list()))
                     );
                 }
-                pairs.push((input.clone(), metric.get_ref().clone()));
+                bindings[index] = Some(InputBinding {
+                    input: input.clone(),
+                    index,
+                    metric: metric.get_ref().clone(),
+                    rescale: None,
+                });
             }
-            if pairs.is_empty() {
-                return Err(self.at(
-                    inputs,
-                    "inputs must bind at least one fuzzy input to a metric",
-                ));
+            for (k, range) in &r.rescale {
+                let Some(index) = system.input_index(k) else {
+                    return Err(self.at(
+                        range,
+                        format!(
+                            "rescale names {k:?}, which is not an input of fuzzy system {:?}; its inputs are {}",
+                            system.name(),
+                            input_names.join(", ")
+                        ),
+                    ));
+                };
+                let [lo, hi] = *range.get_ref();
+                if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+                    return Err(self.at(
+                        range,
+                        format!("rescale [{lo}, {hi}] must be finite with lo < hi"),
+                    ));
+                }
+                if let Some(b) = bindings[index].as_mut() {
+                    b.rescale = Some([lo, hi]);
+                }
             }
+            let mut resolved = Vec::with_capacity(bindings.len());
+            for (i, b) in bindings.into_iter().enumerate() {
+                match b {
+                    Some(b) => resolved.push(b),
+                    None => {
+                        return Err(self.at(
+                            inputs,
+                            format!(
+                                "fuzzy input {:?} of system {:?} is bound to no metric; add {} = \"<metric>\" to inputs",
+                                input_names[i],
+                                system.name(),
+                                input_names[i]
+                            ),
+                        ));
+                    }
+                }
+            }
+            let output = match &r.output {
+                None => 0,
+                Some(o) => system.output_index(o.get_ref()).ok_or_else(|| {
+                    self.at(
+                        o,
+                        format!(
+                            "fuzzy system {:?} has no output {:?}; its outputs are {}",
+                            system.name(),
+                            o.get_ref(),
+                            system
+                                .outputs()
+                                .iter()
+                                .map(|v| v.name().to_string())
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        ),
+                    )
+                })?,
+            };
             return Ok(ScoreSpec::Fuzzy {
+                system: Arc::new(system),
                 source,
-                inputs: pairs,
-                output: r.output.clone(),
+                inputs: resolved,
+                output,
             });
         }
-        if r.inputs.is_some() || r.output.is_some() {
-            return Err(self.at(s, "`inputs` and `output` belong to a `fis` score"));
+        if r.inputs.is_some() || r.output.is_some() || !r.rescale.is_empty() {
+            return Err(self.at(
+                s,
+                "`inputs`, `output` and `rescale` belong to a `fis` score",
+            ));
         }
         if let Some(b) = &r.binary {
             let m = b.get_ref();
@@ -1549,17 +1828,22 @@ impl Locator<'_> {
                     format!("survey spacing must be > 0 m, got {}", sr.spacing),
                 ));
             }
-            for (k, p) in sr.origin.iter().chain(&sr.size).enumerate() {
-                p.validate(&format!("tasks.{tname}.survey[{k}]"))
+            if !sr.heading.is_finite() {
+                return Err(self.at(s, "survey heading must be finite"));
+            }
+            for (k, p) in sr.center.iter().enumerate() {
+                p.validate(&format!("tasks.{tname}.survey.center[{k}]"))
                     .map_err(|e| self.at(s, e.to_string()))?;
             }
-            for p in &sr.size {
+            for (what, p) in [("length", &sr.length), ("width", &sr.width)] {
+                p.validate(&format!("tasks.{tname}.survey.{what}"))
+                    .map_err(|e| self.at(s, e.to_string()))?;
                 let lo = match *p {
                     Param::Value(v) => v,
                     Param::Range { min, .. } => min,
                 };
                 if lo <= 0.0 {
-                    return Err(self.at(s, "survey size must be positive"));
+                    return Err(self.at(s, format!("survey {what} must be positive")));
                 }
             }
             if let Some(tol) = sr.tolerance
@@ -1676,15 +1960,26 @@ fn unknown(what: &str, name: &str, known: &[String]) -> String {
     format!("unknown {what} {name:?}; known: {}", known.join(", "))
 }
 
-/// A TOML table's values as text, as the planner registry takes them.
-fn table_to_text(t: &toml::Table) -> BTreeMap<String, String> {
-    t.iter()
-        .map(|(k, v)| {
-            let s = match v {
-                toml::Value::String(s) => s.clone(),
-                other => other.to_string(),
-            };
-            (k.clone(), s)
-        })
-        .collect()
+/// Overwrites `base` with `over`, recursing into tables present in both.
+fn merge_tables(base: &mut toml::Table, over: &toml::Table) {
+    for (k, v) in over {
+        match (base.get_mut(k), v) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge_tables(b, o),
+            _ => {
+                base.insert(k.clone(), v.clone());
+            }
+        }
+    }
+}
+
+/// An error and its sources, joined with ": ".
+pub(crate) fn error_chain(e: &dyn std::error::Error) -> String {
+    let mut s = e.to_string();
+    let mut cur = e.source();
+    while let Some(c) = cur {
+        s.push_str(": ");
+        s.push_str(&c.to_string());
+        cur = c.source();
+    }
+    s
 }

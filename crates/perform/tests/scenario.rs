@@ -72,15 +72,11 @@ fn a_scored_only_scenario_parses() {
         "group defaults to the platform"
     );
     assert_eq!(s.tasks[2].group.as_deref(), Some("auv"));
-    assert_eq!(
-        s.tasks[0].item.score,
-        Some(ScoreSpec::Prior(Score::exact(8.5).unwrap()))
+    assert!(
+        matches!(&s.tasks[0].item.score, Some(ScoreSpec::Prior(p)) if *p == Score::exact(8.5).unwrap())
     );
-    assert_eq!(
-        s.tasks[1].item.score,
-        Some(ScoreSpec::Binary {
-            metric: "deployed".into()
-        })
+    assert!(
+        matches!(&s.tasks[1].item.score, Some(ScoreSpec::Binary { metric }) if metric == "deployed")
     );
     assert_eq!(
         s.tasks[2].item.given.get("image_clarity"),
@@ -138,7 +134,7 @@ params = { connectivity = 8, heuristic = "octile" }
 
 [[autonomy]]
 name = "generic"
-waypoints = [[1.0, 6.0], [9.0, 9.0], [17.0, 6.0]]
+paths = { transit = [[1.0, 6.0], [9.0, 9.0], [17.0, 6.0]] }
 
 [[tasks]]
 name = "transit"
@@ -166,8 +162,14 @@ score = { prior = 5.0 }
     match &s.autonomies[0].guidance {
         Guidance::Planner { planner, params } => {
             assert_eq!(planner, "astar");
-            assert_eq!(params.get("connectivity").map(String::as_str), Some("8"));
-            assert_eq!(params.get("heuristic").map(String::as_str), Some("octile"));
+            assert_eq!(
+                params.get("connectivity").and_then(|v| v.as_integer()),
+                Some(8)
+            );
+            assert_eq!(
+                params.get("heuristic").and_then(|v| v.as_str()),
+                Some("octile")
+            );
         }
         other => panic!("{other:?}"),
     }
@@ -297,54 +299,76 @@ fn unknown_names_list_the_known_ones() {
 
 #[test]
 fn fuzzy_scores_bind_inputs_to_known_metrics() {
-    let dir = std::env::temp_dir().join(format!("perform-scenario-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    std::fs::write(dir.join("sys.toml"), "name = \"placeholder\"\n").unwrap();
-    let text = r#"
+    let fis = crate::fixture("fis/case-study-1-5set.toml");
+    let text = format!(
+        r#"
 name = "f"
 [[tasks]]
 name = "transit"
 kind = "transit"
-score = { fis = "sys.toml", inputs = { distance = "total_distance", cpa = "cpa" } }
-"#;
-    let path = dir.join("s.toml");
-    let s = Scenario::from_toml_str(text, &path).unwrap();
+score = {{ fis = "{}", inputs = {{ distance = "total_distance", cpa = "cpa" }} }}
+"#,
+        fis.display()
+    );
+    let path = Path::new("dir/s.toml");
+    let s = Scenario::from_toml_str(&text, path).unwrap();
     match &s.tasks[0].item.score {
         Some(ScoreSpec::Fuzzy {
             source,
             inputs,
             output,
+            system,
         }) => {
-            assert_eq!(source, &FisSource::File(dir.join("sys.toml")));
+            assert_eq!(source, &FisSource::File(fis.clone()));
             assert_eq!(inputs.len(), 2);
-            assert!(output.is_none());
+            assert_eq!(inputs[0].input, "distance");
+            assert_eq!(inputs[1].metric, "cpa");
+            assert_eq!(*output, 0);
+            assert_eq!(system.name(), "case-study-1-5set");
         }
         other => panic!("{other:?}"),
     }
-    assert_eq!(s.referenced_files, vec![dir.join("sys.toml")]);
+    assert_eq!(s.referenced_files, vec![fis.clone()]);
+    let err = |t: &str| match Scenario::from_toml_str(t, path) {
+        Err(PerformError::Scenario { line, message, .. }) => (line, message),
+        Err(other) => panic!("{other}"),
+        Ok(_) => panic!("expected an error"),
+    };
 
-    let bad = text.replace("\"cpa\" }", "\"closest\" }");
-    match Scenario::from_toml_str(&bad, &path) {
-        Err(PerformError::Scenario { line, message, .. }) => {
-            assert_eq!(line, 6);
-            assert!(
-                message.contains("unknown metric \"closest\"; known: total_distance"),
-                "{message}"
-            );
-        }
-        other => panic!("{other:?}"),
-    }
-    let missing = text.replace("sys.toml", "nope.toml");
-    let e = Scenario::from_toml_str(&missing, &path)
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("nope.toml not found"), "{e}");
-    let both = text.replace("score = { fis", "score = { prior = 3.0, fis");
-    let e = Scenario::from_toml_str(&both, &path)
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("exactly one of"), "{e}");
-    std::fs::remove_dir_all(&dir).ok();
+    let (line, message) = err(&text.replace("\"cpa\" }", "\"closest\" }"));
+    assert_eq!(line, 6);
+    assert!(
+        message.contains("unknown metric \"closest\"; known: total_distance"),
+        "{message}"
+    );
+    // A metric bound to no fuzzy input.
+    let (line, message) = err(&text.replace("cpa = \"cpa\"", "cpaa = \"cpa\""));
+    assert_eq!(line, 6);
+    assert!(
+        message.contains("metric \"cpa\" is bound to \"cpaa\", which is not an input of fuzzy system \"case-study-1-5set\"; its inputs are distance, cpa"),
+        "{message}"
+    );
+    // A fuzzy input left unbound.
+    let (_, message) = err(&text.replace(", cpa = \"cpa\"", ""));
+    assert!(
+        message
+            .contains("fuzzy input \"cpa\" of system \"case-study-1-5set\" is bound to no metric"),
+        "{message}"
+    );
+    let (_, message) = err(&text.replace(" } }", " }, output = \"grade\" }"));
+    assert!(
+        message.contains("has no output \"grade\"; its outputs are score"),
+        "{message}"
+    );
+    let (_, message) = err(&text.replace("case-study-1-5set.toml", "nope.toml"));
+    assert!(message.contains("nope.toml not found"), "{message}");
+    let (_, message) = err(&text.replace("score = { fis", "score = { prior = 3.0, fis"));
+    assert!(message.contains("exactly one of"), "{message}");
+    let (_, message) = err(&text.replace(" } }", " }, rescale = { cpa = [5.0, 1.0] } }"));
+    assert!(
+        message.contains("rescale [5, 1] must be finite with lo < hi"),
+        "{message}"
+    );
 }
 
 #[test]
@@ -408,7 +432,7 @@ kind = "transit"
     );
     let survey = text.replace(
         "kind = \"transit\"",
-        "kind = \"survey\"\nsurvey = { origin = [1, 1], size = [5, 5], spacing = 0 }",
+        "kind = \"survey\"\nsurvey = { center = [3, 3], length = 5, width = 5, spacing = 0 }",
     );
     let (line, _, msg) = located(&survey);
     assert_eq!(line, 13, "{msg}");
@@ -419,10 +443,39 @@ kind = "transit"
     assert!(msg.contains("in [map]: buffer"), "{msg}");
     let both = text.replace(
         "planner = \"astar\"",
-        "planner = \"astar\"\nwaypoints = [[1.0, 1.0]]",
+        "planner = \"astar\"\npaths = { go = [[1.0, 1.0]] }",
     );
     let (_, _, msg) = located(&both);
-    assert!(msg.contains("either `planner` or `waypoints`"), "{msg}");
+    assert!(
+        msg.contains("either `planner` or scripted `paths`"),
+        "{msg}"
+    );
+    let unknown_planner = text.replace("planner = \"astar\"", "planner = \"a-star\"");
+    let (line, col, msg) = located(&unknown_planner);
+    assert_eq!((line, col), (9, 11), "{msg}");
+    assert!(
+        msg.contains("unknown planner \"a-star\", expected one of: astar, jps"),
+        "{msg}"
+    );
+    let bad_param = text.replace(
+        "planner = \"astar\"",
+        "planner = \"astar\"\nparams = { conectivity = 8 }",
+    );
+    let (line, _, msg) = located(&bad_param);
+    assert_eq!(line, 7, "{msg}");
+    assert!(msg.contains("has no parameter \"conectivity\""), "{msg}");
+    let bad_model = text.replace(
+        "start = [1.0, 1.0]",
+        "start = [1.0, 1.0]\nmodel = \"otter\"",
+    );
+    let (line, _, msg) = located(&bad_model);
+    assert_eq!(line, 7, "{msg}");
+    assert!(
+        msg.contains(
+            "unknown vehicle model \"otter\"; known: tupps, tupps-v2, survey-asv, remus100"
+        ),
+        "{msg}"
+    );
     let battery = text.replace("start = [1.0, 1.0]", "start = [1.0, 1.0]\nbattery = 1.5");
     let (line, _, msg) = located(&battery);
     assert_eq!(line, 7, "{msg}");
