@@ -8,6 +8,8 @@ mod exit;
 mod fis;
 mod mission;
 mod plan;
+mod run;
+mod score;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -30,6 +32,11 @@ enum Command {
     Mission(mission::MissionCommand),
     /// Plan a path on a map (map TOML, Moving AI .map or ROS map.yaml) with any planner.
     Plan(plan::PlanArgs),
+    /// Plan, simulate and score every autonomy of a scenario; write report.json, CSVs and
+    /// figures.
+    Run(run::RunArgs),
+    /// Score a logged run (vehicle-sim CSV or MOOS-IvP .alog) as a task of a scenario.
+    Score(score::ScoreArgs),
 }
 
 fn main() -> ExitCode {
@@ -38,6 +45,8 @@ fn main() -> ExitCode {
         Command::Fis(cmd) => fis::run(cmd),
         Command::Mission(cmd) => mission::run(cmd),
         Command::Plan(args) => plan::run(args),
+        Command::Run(args) => run::run(args),
+        Command::Score(args) => score::run(args),
     };
     exit::finish(outcome)
 }

@@ -51,9 +51,11 @@
 pub mod alog;
 mod error;
 pub mod evaluate;
+pub mod figures;
 pub mod metrics;
 pub mod mission;
 mod param;
+pub mod report;
 pub mod run;
 pub mod scenario;
 mod score;
@@ -63,7 +65,9 @@ mod track;
 pub use error::PerformError;
 pub use mission::{Mission, MissionNode, Task, TaskKind, TaskSignature, Transition};
 pub use param::{Param, ParamSampler, derive_seed};
-pub use run::{RunOptions, RunResult, RunSet, run};
+pub use run::{
+    LogScore, RunOptions, RunResult, RunSet, read_track, run, score_track, track_from_log,
+};
 pub use scenario::{MetricValue, Scenario};
 pub use score::{
     RollUp, RollUpWarning, RolledNode, SCORE_MAX, SCORE_MIN, Score, ScoreNode, ScoreNodeKind,

@@ -139,6 +139,7 @@ impl<'de> Deserialize<'de> for Param {
 pub struct ParamSampler {
     rng: ChaCha8Rng,
     drawn: BTreeMap<String, f64>,
+    nominal: bool,
 }
 
 impl ParamSampler {
@@ -147,6 +148,16 @@ impl ParamSampler {
         ParamSampler {
             rng: ChaCha8Rng::seed_from_u64(seed),
             drawn: BTreeMap::new(),
+            nominal: false,
+        }
+    }
+
+    /// A sampler that takes every range at its middle ([`Param::nominal`]), for scoring a
+    /// logged run against a scenario whose parameters are ranges.
+    pub fn nominal() -> ParamSampler {
+        ParamSampler {
+            nominal: true,
+            ..ParamSampler::new(0)
         }
     }
 
@@ -165,7 +176,9 @@ impl ParamSampler {
         match *param {
             Param::Value(v) => v,
             Param::Range { min, max } => {
-                let v = if max > min {
+                let v = if self.nominal {
+                    param.nominal()
+                } else if max > min {
                     self.rng.random_range(min..=max)
                 } else {
                     min

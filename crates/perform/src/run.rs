@@ -305,7 +305,14 @@ fn translate(o: &Obstacle, d: [Real; 2]) -> Obstacle {
 }
 
 fn sample_instance(scenario: &Scenario, seed: u64) -> Result<Instance, PerformError> {
-    let mut s = ParamSampler::new(seed);
+    instance_from(scenario, seed, ParamSampler::new(seed))
+}
+
+fn instance_from(
+    scenario: &Scenario,
+    seed: u64,
+    mut s: ParamSampler,
+) -> Result<Instance, PerformError> {
     let v = &scenario.vehicle;
     let map_start = scenario.map.as_ref().and_then(|m| m.start());
     let start = match &v.start {
@@ -1675,4 +1682,234 @@ fn task_metrics(
             .insert("completed".into(), MetricValue::Bool(completed));
     }
     Ok(())
+}
+
+// ---------------------------------------------------------------------------------------
+// Scoring logged runs.
+
+/// A logged run scored as one task or objective of a scenario.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct LogScore {
+    /// The task or objective.
+    pub item: String,
+    /// Metrics from the log (and given values on top).
+    pub metrics: Metrics,
+    /// Names of given metrics.
+    pub given: Vec<String>,
+    /// The score.
+    pub score: ItemScore,
+}
+
+/// The trajectory of a vehicle-sim log.
+///
+/// # Errors
+/// [`PerformError::InvalidTrack`] for an empty log or values a track rejects.
+pub fn track_from_log(log: &TrajectoryLog) -> Result<Track, PerformError> {
+    Track::new(
+        log.records
+            .iter()
+            .map(|r| TrackSample {
+                t: r.t,
+                position: Point::new(r.x, r.y),
+                yaw: Some(r.heading),
+                speed: Some(r.speed),
+                battery: r.battery,
+            })
+            .collect(),
+    )
+}
+
+/// Reads a logged run: a MOOS-IvP `.alog` (by extension) or a vehicle-sim CSV log.
+///
+/// # Errors
+/// [`PerformError::Io`], [`PerformError::Alog`] or [`PerformError::Csv`] naming the line and
+/// column; [`PerformError::InvalidTrack`].
+pub fn read_track(
+    path: &std::path::Path,
+    alog: &crate::alog::AlogTrackOptions,
+) -> Result<Track, PerformError> {
+    let is_alog = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("alog"));
+    if is_alog {
+        return crate::alog::Alog::read(path)?.track(alog);
+    }
+    let log = TrajectoryLog::read_csv_file(path).map_err(|e| {
+        use vehicle_sim::LogError as L;
+        let line = match &e {
+            L::Csv { line, .. }
+            | L::MissingValue { line, .. }
+            | L::NotNumeric { line, .. }
+            | L::NanValue { line, .. }
+            | L::InfiniteValue { line, .. }
+            | L::NonMonotonicTime { line, .. }
+            | L::BadFlag { line, .. }
+            | L::BadEvents { line, .. } => *line as usize,
+            L::Io { .. } => {
+                return PerformError::Io {
+                    path: path.to_path_buf(),
+                    source: std::io::Error::other(crate::scenario::error_chain(&e)),
+                };
+            }
+            _ => 0,
+        };
+        PerformError::Csv {
+            source_name: path.display().to_string(),
+            line,
+            reason: crate::scenario::error_chain(&e),
+        }
+    })?;
+    if log.records.is_empty() {
+        return Err(PerformError::Csv {
+            source_name: path.display().to_string(),
+            line: 0,
+            reason: "the log has a header but no rows".into(),
+        });
+    }
+    track_from_log(&log)
+}
+
+/// Scores `track` (a real or simulated run, e.g. from [`read_track`]) as the task or
+/// objective `item` of `scenario`: the task's geometry (ranges at their middle), the
+/// scenario's true obstacles and given values, and its fuzzy system.
+///
+/// The planned path of a route task is the straight route from the log's first position
+/// through the task's points; of a survey, the lawnmower from its first position.
+///
+/// # Errors
+/// [`PerformError::UnknownName`] listing the tasks and objectives if `item` is neither;
+/// metric and scoring errors as for a simulated run.
+pub fn score_track(
+    scenario: &Scenario,
+    item: &str,
+    track: &Track,
+) -> Result<LogScore, PerformError> {
+    let inst = instance_from(scenario, 0, ParamSampler::nominal())?;
+    let policy = scenario.weight_policy;
+    let mut truth: Vec<Obstacle> = scenario
+        .map
+        .as_ref()
+        .map(|m| m.obstacles().to_vec())
+        .unwrap_or_default();
+    truth.extend(inst.known.iter().cloned());
+    truth.extend(inst.unknown.iter().cloned());
+    let shapes = ObstacleShapes::new(&truth)?;
+    let obstacles = (!shapes.is_empty()).then_some(&shapes);
+    let u = scenario.vehicle.position_uncertainty;
+    let first = track.samples()[0].position;
+    if let Some((i, _)) = scenario.mission.task(item) {
+        let spec = &scenario.tasks[i];
+        let g = &spec.geometry;
+        let mut planned = vec![first];
+        let (lines, station, goal, dock) = match &inst.flights[i] {
+            Flight::Route { via, tolerance } => {
+                planned.extend(via.iter().copied());
+                let dock = g.dock.map(|_| {
+                    (
+                        via[0],
+                        g.approach_radius.unwrap_or(10.0 * tolerance.max(0.1)),
+                        *tolerance,
+                    )
+                });
+                (None, None, via.last().copied(), dock)
+            }
+            Flight::Survey {
+                survey,
+                line_tolerance,
+                min_coverage,
+                ..
+            } => {
+                planned.extend(survey.waypoints.iter().copied());
+                (
+                    Some((survey.lines.clone(), *line_tolerance, *min_coverage)),
+                    None,
+                    survey.waypoints.last().copied(),
+                    None,
+                )
+            }
+            Flight::Station {
+                station,
+                zone_radius,
+                ..
+            } => {
+                planned.push(*station);
+                (None, Some((*station, *zone_radius)), Some(*station), None)
+            }
+            Flight::None => (None, None, None, None),
+        };
+        dedup(&mut planned);
+        let search = g.object.as_ref().map(|o| {
+            (
+                g.detections.as_slice(),
+                Point::new(o[0].nominal(), o[1].nominal()),
+                g.match_radius.unwrap_or(5.0),
+            )
+        });
+        let m = window_metrics(
+            track,
+            obstacles,
+            u,
+            &planned,
+            lines.as_ref().map(|(l, t, c)| (l.as_slice(), *t, *c)),
+            station,
+            dock,
+            search,
+            goal,
+        )?;
+        let (metrics, given) = item_metrics(&m, &spec.item, None);
+        let score = score_item(&spec.item, &metrics, policy)?;
+        return Ok(LogScore {
+            item: item.to_string(),
+            metrics,
+            given,
+            score,
+        });
+    }
+    if let Some(o) = scenario.objectives.iter().find(|o| o.item.name == item) {
+        let mut lines = Vec::new();
+        let mut params = None;
+        for f in &inst.flights {
+            if let Flight::Survey {
+                survey,
+                line_tolerance,
+                min_coverage,
+                ..
+            } = f
+            {
+                lines.extend(survey.lines.iter().copied());
+                params.get_or_insert((*line_tolerance, *min_coverage));
+            }
+        }
+        let (tol, cov) = params.unwrap_or((0.0, 1.0));
+        let m = window_metrics(
+            track,
+            obstacles,
+            u,
+            &[],
+            (!lines.is_empty()).then_some((lines.as_slice(), tol, cov)),
+            None,
+            None,
+            None,
+            None,
+        )?;
+        let (metrics, given) = item_metrics(&m, &o.item, None);
+        let score = score_item(&o.item, &metrics, policy)?;
+        return Ok(LogScore {
+            item: item.to_string(),
+            metrics,
+            given,
+            score,
+        });
+    }
+    Err(PerformError::UnknownName {
+        what: "task or objective",
+        name: item.to_string(),
+        known: scenario
+            .mission
+            .tasks()
+            .iter()
+            .map(|t| t.name.clone())
+            .chain(scenario.objectives.iter().map(|o| o.item.name.clone()))
+            .collect(),
+    })
 }

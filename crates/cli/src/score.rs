@@ -1,0 +1,110 @@
+//! `perform-cli score LOG --scenario S --task NAME`: score a logged run.
+
+use crate::exit::{Outcome, bad_input, evaluation};
+use clap::Args;
+use perform::alog::AlogTrackOptions;
+use perform::{MetricValue, Scenario};
+use std::path::PathBuf;
+
+/// Arguments of `score`.
+#[derive(Debug, Args)]
+pub struct ScoreArgs {
+    /// The log: a vehicle-sim CSV (columns t, x, y, heading_rad or heading_deg, speed, and
+    /// optionally battery, ...) or a MOOS-IvP `.alog`.
+    pub log: PathBuf,
+    /// The scenario whose task (or objective) to score the log as.
+    #[arg(long)]
+    pub scenario: PathBuf,
+    /// The task or objective.
+    #[arg(long)]
+    pub task: String,
+    /// Use only samples at or after this time, s.
+    #[arg(long)]
+    pub from: Option<f64>,
+    /// Use only samples at or before this time, s.
+    #[arg(long)]
+    pub to: Option<f64>,
+    /// For an alog's NODE_REPORTs: the vehicle name (NAME=...).
+    #[arg(long)]
+    pub vehicle: Option<String>,
+    /// For an alog: the variable holding the battery level.
+    #[arg(long)]
+    pub battery_variable: Option<String>,
+    /// For an alog: the battery variable's value at full charge.
+    #[arg(long, default_value_t = 100.0)]
+    pub battery_full: f64,
+    /// Print the result as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs `score`.
+pub fn run(args: ScoreArgs) -> Outcome {
+    let scenario = Scenario::load(&args.scenario).map_err(bad_input)?;
+    let options = AlogTrackOptions {
+        vehicle: args.vehicle.clone(),
+        battery_variable: args.battery_variable.clone(),
+        battery_full: args.battery_full,
+    };
+    let track = perform::read_track(&args.log, &options).map_err(bad_input)?;
+    let from = args.from.unwrap_or(f64::NEG_INFINITY);
+    let to = args.to.unwrap_or(f64::INFINITY);
+    let track = track.window(from, to).ok_or_else(|| {
+        bad_input(anyhow::anyhow!(
+            "{}: no samples between {from} and {to} s",
+            args.log.display()
+        ))
+    })?;
+    let scored = perform::score_track(&scenario, &args.task, &track).map_err(|e| match e {
+        perform::PerformError::UnknownName { .. } => bad_input(e),
+        other => evaluation(other),
+    })?;
+    if args.json {
+        let value = serde_json::json!({
+            "log": args.log.display().to_string(),
+            "scenario": { "name": scenario.name, "hash": format!("sha256:{}", scenario.hash) },
+            "task": scored.item,
+            "samples": track.len(),
+            "metrics": scored.metrics,
+            "given": scored.given,
+            "score": scored.score.score,
+            "scoring": {
+                "method": scored.score.method,
+                "inputs": scored.score.inputs,
+            },
+        });
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&value).map_err(bad_input)?
+        );
+        return Ok(());
+    }
+    println!(
+        "{} scored as {:?} of {} ({} samples, {:.1} s)",
+        args.log.display(),
+        scored.item,
+        scenario.name,
+        track.len(),
+        track.duration()
+    );
+    println!("\nmetrics");
+    for (k, v) in &scored.metrics {
+        let value = match v {
+            MetricValue::Number(x) => format!("{x:.3}"),
+            other => other.to_string(),
+        };
+        let given = if scored.given.contains(k) {
+            " (given)"
+        } else {
+            ""
+        };
+        println!("  {k:<28} {value}{given}");
+    }
+    println!("\nscore ({})", scored.score.method);
+    for i in &scored.score.inputs {
+        println!("  {} <- {} = {}", i.input, i.metric, i.value);
+    }
+    let s = scored.score.score;
+    println!("  {:.2} [{:.2}, {:.2}]", s.crisp, s.lower, s.upper);
+    Ok(())
+}
