@@ -657,6 +657,19 @@ impl KinematicParams {
         }
     }
 
+    /// TUPPS in kinematic form: 1 m/s at full thrust, 0.58 m/s full astern, 1 m/s^2
+    /// acceleration (the dynamic model's 1 s surge time constant), uSimMarine's 0.5 m/s^2
+    /// deceleration and 0.85 turn speed loss, 35 deg/s at full differential thrust.
+    pub fn tupps() -> Self {
+        Self {
+            thrust_map: vec![[100.0, 1.0]],
+            reverse_map: vec![[-100.0, -0.58]],
+            max_acceleration: 1.0,
+            differential_turn_rate_deg: 35.0,
+            ..Self::default()
+        }
+    }
+
     /// Checks the maps and limits.
     ///
     /// # Errors

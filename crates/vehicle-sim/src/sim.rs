@@ -396,6 +396,7 @@ impl Simulation {
         let mut detections: Vec<Detection> = Vec::new();
         let mut new_marks: Vec<Point> = Vec::new();
         let mut empty = false;
+        let mut arrived = false;
         let max_steps = (cfg.max_time / dt - 1e-9).ceil().max(0.0) as u64;
         let end;
         let mut k: u64 = 0;
@@ -551,7 +552,8 @@ impl Simulation {
                     });
                 }
                 cmd = autopilot.command(&setpoint, &nav, cfg.control_period)?;
-                if setpoint == Setpoint::Finished {
+                if setpoint == Setpoint::Finished && !arrived {
+                    arrived = true;
                     events.push(Event {
                         t,
                         kind: EventKind::Arrival {

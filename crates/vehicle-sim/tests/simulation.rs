@@ -270,6 +270,27 @@ fn collisions_are_events_and_can_end_the_run() {
 }
 
 #[test]
+fn arrival_is_raised_once_when_the_run_continues() {
+    let cfg = SimConfig {
+        stop_when_finished: false,
+        ..config(40.0)
+    };
+    let sim = Simulation::new(cfg, quiet_tupps(), World::new()).unwrap();
+    let g = WaypointGuidance::new(vec![Point::new(5.0, 0.0)], WaypointParams::default()).unwrap();
+    let out = sim.run(Box::new(g)).unwrap();
+    assert_eq!(out.end, EndReason::TimeLimit);
+    let arrivals = out
+        .log
+        .events
+        .iter()
+        .filter(|e| e.kind.tag() == "arrival")
+        .count();
+    assert_eq!(arrivals, 1);
+    // After arriving the thrusters stop and the vehicle coasts to rest.
+    assert!(out.final_state.surge.abs() < 0.05);
+}
+
+#[test]
 fn time_limit_and_fixed_rate() {
     let sim = Simulation::new(
         SimConfig {
@@ -370,6 +391,14 @@ fn presets_fly_their_missions() {
         (VehicleConfig::survey_asv(), 1.5),
         (VehicleConfig::remus100(), 1.0),
         (VehicleConfig::tupps_v2(), 0.5),
+        (
+            VehicleConfig {
+                name: "TUPPS kinematic".into(),
+                model: vehicle_sim::ModelParams::Kinematic(vehicle_sim::KinematicParams::tupps()),
+                ..VehicleConfig::tupps()
+            },
+            0.5,
+        ),
     ] {
         let d = 10.0 * v.length;
         let sim = Simulation::new(config(300.0), v.clone(), World::new()).unwrap();
