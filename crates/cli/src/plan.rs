@@ -17,6 +17,7 @@ use anyhow::{Context, anyhow};
 use clap::Args;
 use grid::svg::{PathStyle, SvgMap};
 use grid::{CollisionChecker, Map, Point, ShapeChecker, movingai, ros};
+use planners::path::PathMetrics;
 use planners::{PlanError, Problem, registry};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -240,6 +241,23 @@ pub fn run(args: PlanArgs) -> Outcome {
             println!("samples     {}", plan.stats.samples);
         }
         println!("waypoints   {}", plan.waypoints.len());
+        let metrics = PathMetrics::new(&plan.waypoints);
+        let metrics = match &loaded.checker {
+            Some(checker) => metrics.with_shape_clearance(&plan.waypoints, checker),
+            None => metrics
+                .with_field_clearance(&plan.waypoints, &grid::DistanceField::new(map.base_grid())),
+        };
+        println!(
+            "turning     {} rad total, {} rad max",
+            format_number(metrics.total_turning, 3),
+            format_number(metrics.max_turning, 3)
+        );
+        if let Some(c) = metrics.min_clearance {
+            println!(
+                "clearance   {} m to the nearest obstacle",
+                format_number(c, 3)
+            );
+        }
     }
     Ok(())
 }

@@ -1,6 +1,6 @@
 //! Path tools: shortcut smoothing and path metrics.
 
-use grid::{CollisionChecker, Point, Real, wrap_angle};
+use grid::{CollisionChecker, DistanceField, Point, Real, ShapeChecker, wrap_angle};
 
 /// Shortcut smoothing ("string pulling"): keeps the first point, then from each kept point
 /// jumps to the last point of the longest run of following points that are all `visible`
@@ -51,7 +51,10 @@ pub struct PathMetrics {
     /// Largest absolute heading change at one waypoint, radians (0 for a straight path).
     pub max_turning: Real,
     /// Smallest distance from the path to an obstacle, metres, when measured with
-    /// [`PathMetrics::with_clearance`].
+    /// [`PathMetrics::with_shape_clearance`] (exact, to the true shapes),
+    /// [`PathMetrics::with_field_clearance`] (to the occupied cells) or
+    /// [`PathMetrics::with_clearance`] (sampled). `None` until measured, and when there is
+    /// no obstacle.
     pub min_clearance: Option<Real>,
 }
 
@@ -91,6 +94,22 @@ impl PathMetrics {
             max_turning: max,
             min_clearance: None,
         }
+    }
+
+    /// Adds the exact minimum distance from `points` to the true (uninflated) obstacle shapes
+    /// of `checker`: the closest point of approach, in closed form.
+    pub fn with_shape_clearance(mut self, points: &[Point], checker: &ShapeChecker) -> Self {
+        let d = checker.path_distance_to_obstacles(points);
+        self.min_clearance = d.is_finite().then_some(d);
+        self
+    }
+
+    /// Adds the minimum distance from `points` to the centres of the occupied cells of the
+    /// grid `field` was built from (see [`DistanceField::path_clearance`] for its accuracy).
+    pub fn with_field_clearance(mut self, points: &[Point], field: &DistanceField) -> Self {
+        let d = field.path_clearance(points);
+        self.min_clearance = d.is_finite().then_some(d);
+        self
     }
 
     /// Adds the minimum clearance along `points`, sampling `clearance` at every waypoint

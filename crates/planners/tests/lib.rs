@@ -1,6 +1,7 @@
 //! Integration tests of the planners crate: one binary, one module per topic.
 
 mod benchmarks;
+mod chapter2;
 mod errors;
 mod fields;
 mod properties;
