@@ -7,6 +7,42 @@
 //! This crate holds the graph planners (A*, Dijkstra, Theta*, Lazy Theta*, JPS), the sampling
 //! planners (RRT, RRT*, RRT-Connect, PRM, PRM*), the potential field method and the hybrid
 //! PFM/A* layered vector-field planner of the PERFORM dissertation.
+//!
+//! # Example
+//!
+//! ```
+//! use grid::{OccupancyGrid, Point};
+//! use planners::{Problem, registry};
+//! let grid = OccupancyGrid::from_ascii(
+//!     "........\n\
+//!      .######.\n\
+//!      ........",
+//!     Point::origin(),
+//!     1.0,
+//! )?;
+//! let problem = Problem::new(&grid, Point::new(0.5, 1.5), Point::new(7.5, 1.5));
+//! // Any planner by name, with name=value parameters as on the command line.
+//! let astar = registry::build("astar", &[])?.plan(&problem)?;
+//! let jps = registry::build("jps", &[])?.plan(&problem)?;
+//! let theta = registry::build("theta-star", &[])?.plan(&problem)?;
+//! // No diagonal may clip the wall's corners: up one row, 7 m along the top, down again.
+//! assert_eq!(astar.length, 9.0);
+//! assert_eq!(jps.length, astar.length);
+//! assert!(theta.length <= astar.length);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! # Features
+//!
+//! - [`graph`]: A* (4/8-connected, connection distance, Euclidean / octile / Manhattan /
+//!   Chebyshev heuristics, cost layer), Dijkstra and its [`graph::CostToGo`] field, jump point
+//!   search, Theta* and Lazy Theta* with exact grid or shape line of sight; a prepared
+//!   [`graph::SearchGrid`] and reusable [`graph::SearchContext`] for repeated queries.
+//! - One corner rule everywhere ([`graph::CornerRule`]): blocked cells are closed squares, so
+//!   no move or segment slips through a diagonal pinch, and by default none clips a corner.
+//! - [`path`]: shortcut smoothing that keeps paths free, and [`path::PathMetrics`] (length,
+//!   turning, exact clearance).
+//! - [`registry`]: every planner by name from `name=value` strings or a TOML table.
 #![deny(missing_docs)]
 
 mod error;
