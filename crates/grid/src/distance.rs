@@ -92,47 +92,51 @@ impl DistanceField {
         );
         let (w, h) = (geometry.width() as usize, geometry.height() as usize);
         const INF: Real = Real::INFINITY;
-        // Pass 1, columns: squared distance (cells) to the nearest obstacle in the same column,
-        // and its row. Swept row by row over all columns at once so memory is read in order.
-        let mut g = vec![INF; w * h];
-        let mut row_of = vec![0i32; w * h];
-        let mut last = vec![-1i64; w];
+        // Pass 1, columns: the row of the nearest obstacle in the same column (-1: none),
+        // swept row by row over all columns at once so memory is read in order.
+        let mut row_of = vec![-1i32; w * h];
+        let mut last = vec![-1i32; w];
         for y in 0..h {
-            let row = y * w;
+            let row = &mut row_of[y * w..(y + 1) * w];
             for x in 0..w {
-                if obstacle[row + x] {
-                    last[x] = y as i64;
+                if obstacle[y * w + x] {
+                    last[x] = y as i32;
                 }
-                if last[x] >= 0 {
-                    let d = (y as i64 - last[x]) as Real;
-                    g[row + x] = d * d;
-                    row_of[row + x] = last[x] as i32;
-                }
+                row[x] = last[x];
             }
         }
         last.fill(-1);
         for y in (0..h).rev() {
-            let row = y * w;
+            let yi = y as i32;
+            let row = &mut row_of[y * w..(y + 1) * w];
             for x in 0..w {
-                if obstacle[row + x] {
-                    last[x] = y as i64;
+                if obstacle[y * w + x] {
+                    last[x] = yi;
                 }
-                if last[x] >= 0 {
-                    let d = (last[x] - y as i64) as Real;
-                    if d * d < g[row + x] {
-                        g[row + x] = d * d;
-                        row_of[row + x] = last[x] as i32;
-                    }
+                // The nearest below (already in `row`) or above (`last`), ties to below.
+                if last[x] >= 0 && (row[x] < 0 || last[x] - yi < yi - row[x]) {
+                    row[x] = last[x];
                 }
             }
         }
-        // Pass 2, rows: lower envelope of parabolas (x - q)^2 + g(q) over the finite g(q).
+        // Pass 2, rows: lower envelope of parabolas (x - q)^2 + f(q) over the finite f(q).
+        let res = geometry.resolution();
         let mut distance = vec![INF; w * h];
         let mut nearest = vec![NONE; w * h];
+        let mut f = vec![INF; w];
         let mut v = vec![0usize; w];
         let mut z = vec![0.0 as Real; w + 1];
         for y in 0..h {
-            let f = &g[y * w..(y + 1) * w];
+            let yi = y as i32;
+            let rows = &row_of[y * w..(y + 1) * w];
+            for (fx, &r) in f.iter_mut().zip(rows) {
+                *fx = if r >= 0 {
+                    let d = (yi - r) as Real;
+                    d * d
+                } else {
+                    INF
+                };
+            }
             let mut k: isize = -1;
             for q in 0..w {
                 if f[q] == INF {
@@ -146,9 +150,10 @@ impl DistanceField {
                     continue;
                 }
                 let qf = q as Real;
+                let fq = f[q] + qf * qf;
                 let meet = |p: usize| {
                     let pf = p as Real;
-                    ((f[q] + qf * qf) - (f[p] + pf * pf)) / (2.0 * (qf - pf))
+                    (fq - (f[p] + pf * pf)) / (2.0 * (qf - pf))
                 };
                 // z[0] is -inf, so this stops at k = 0 at the latest.
                 let mut s = meet(v[k as usize]);
@@ -161,42 +166,39 @@ impl DistanceField {
                 z[k as usize] = s;
                 z[k as usize + 1] = INF;
             }
-            if k < 0 {
-                continue;
-            }
+            let out_d = &mut distance[y * w..(y + 1) * w];
+            let out_n = &mut nearest[y * w..(y + 1) * w];
             let mut j = 0usize;
             for x in 0..w {
-                let xf = x as Real;
-                while z[j + 1] < xf {
-                    j += 1;
+                let mut d2 = INF;
+                if k >= 0 {
+                    let xf = x as Real;
+                    while z[j + 1] < xf {
+                        j += 1;
+                    }
+                    let p = v[j];
+                    let dx = xf - p as Real;
+                    d2 = dx * dx + f[p];
+                    out_n[x] = Cell::new(p as i32, rows[p]);
                 }
-                let p = v[j];
-                let dx = xf - p as Real;
-                let d2 = dx * dx + f[p];
-                let i = y * w + x;
-                distance[i] = d2;
-                nearest[i] = Cell::new(p as i32, row_of[y * w + p]);
-            }
-        }
-        let res = geometry.resolution();
-        for (i, d) in distance.iter_mut().enumerate() {
-            if boundary_is_obstacle {
-                // The ring beyond the edge: the nearest ring cell is straight across.
-                let (x, y) = ((i % w) as i32, (i / w) as i32);
-                let options = [
-                    ((x + 1) as Real, Cell::new(-1, y)),
-                    ((w as i32 - x) as Real, Cell::new(w as i32, y)),
-                    ((y + 1) as Real, Cell::new(x, -1)),
-                    ((h as i32 - y) as Real, Cell::new(x, h as i32)),
-                ];
-                for (e, c) in options {
-                    if e * e < *d {
-                        *d = e * e;
-                        nearest[i] = c;
+                if boundary_is_obstacle {
+                    // The ring beyond the edge: the nearest ring cell is straight across.
+                    let xi = x as i32;
+                    let options = [
+                        ((xi + 1) as Real, Cell::new(-1, yi)),
+                        ((w as i32 - xi) as Real, Cell::new(w as i32, yi)),
+                        ((yi + 1) as Real, Cell::new(xi, -1)),
+                        ((h as i32 - yi) as Real, Cell::new(xi, h as i32)),
+                    ];
+                    for (e, c) in options {
+                        if e * e < d2 {
+                            d2 = e * e;
+                            out_n[x] = c;
+                        }
                     }
                 }
+                out_d[x] = d2.sqrt() * res;
             }
-            *d = d.sqrt() * res;
         }
         Self {
             geometry,

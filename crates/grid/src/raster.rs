@@ -8,8 +8,17 @@
 //! the corner cell diagonally `(2, 2)` cells from a rectangle's corner is free under a 2 m
 //! inflation on 1 m cells (it is `2 sqrt 2` m away).
 //!
+//! For axis-aligned rectangles, "centre in the closed box grown by `R` on every side" (a
+//! square inflation, as the synthetic `asv_rect_50x100` benchmark uses) differs from this
+//! rule only at the corners: on 1 m cells with `R` = 2 m and integer corners, the three
+//! cells at offsets (1, 2), (2, 1) and (2, 2) outward of each corner are blocked by the
+//! square and free here. On that map that is 36 cells (16 corners, less those off the
+//! grid); rasterising its square-inflated rectangles with `R` = 0 reproduces its `.map`
+//! file exactly (both checked in the tests).
+//!
 //! Each shape is rasterised over the cells of its inflated bounding box only, so the cost is
-//! proportional to the inflated area, not to the grid.
+//! proportional to the inflated area, not to the grid; polygons are filled by scanline and
+//! their edges' capsules stamped over each capsule's own box.
 
 use crate::checker::check_radius;
 use crate::predicates::point_segment_distance_squared;

@@ -3,6 +3,7 @@
 mod checker;
 mod common;
 mod distance;
+mod frame;
 mod garbage;
 mod layers;
 mod los;
