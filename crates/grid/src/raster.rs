@@ -80,6 +80,43 @@ pub(crate) fn for_each_inflated_cell(
         }
         return;
     }
+    // Boxes and discs are symmetric about a vertical line, and their inflated distance is
+    // monotone (in floating point too) in the distance from it: each row's blocked cells
+    // are a run containing the column nearest that line, found by two binary searches.
+    let axis = match solid {
+        Solid::Aabb { min, max } => Some((min.x + max.x) / 2.0),
+        Solid::Disc { center, .. } => Some(center.x),
+        _ => None,
+    };
+    if let Some(axis) = axis {
+        let pc = ((axis - g.origin().x) / g.resolution() - 0.5)
+            .round()
+            .clamp(x0 as Real, x1 as Real) as i64;
+        for y in y0..=y1 {
+            let inside = |x: i64| {
+                solid.point_within(g.cell_center(Cell::new(x as i32, y as i32)), inflation)
+            };
+            if !inside(pc) {
+                continue;
+            }
+            // Smallest inside column in [x0, pc] and largest in [pc, x1].
+            let (mut lo, mut hi) = (x0, pc);
+            while lo < hi {
+                let mid = lo + (hi - lo) / 2;
+                if inside(mid) { hi = mid } else { lo = mid + 1 }
+            }
+            let first = lo;
+            let (mut lo, mut hi) = (pc, x1);
+            while lo < hi {
+                let mid = lo + (hi - lo + 1) / 2;
+                if inside(mid) { lo = mid } else { hi = mid - 1 }
+            }
+            for x in first..=lo {
+                f(y as usize * w + x as usize);
+            }
+        }
+        return;
+    }
     for y in y0..=y1 {
         for x in x0..=x1 {
             let c = g.cell_center(Cell::new(x as i32, y as i32));
