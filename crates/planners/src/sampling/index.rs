@@ -2,6 +2,7 @@
 
 use grid::{Point, Real};
 use kiddo::{MutableKdTree, SquaredEuclidean};
+use std::num::NonZeroUsize;
 
 /// Growing set of 2-D points with exact nearest and radius queries, item = insertion index.
 ///
@@ -97,6 +98,43 @@ impl PointIndex {
     }
 }
 
+impl PointIndex {
+    /// The `k` nearest items within `radius` of `p` (inclusive), as [`PointIndex::within`]
+    /// sorted by distance then item.
+    pub(crate) fn nearest_within(
+        &self,
+        p: Point,
+        k: usize,
+        radius: Real,
+        out: &mut Vec<(u32, Real)>,
+    ) {
+        out.clear();
+        let Some(k) = NonZeroUsize::new(k) else {
+            return;
+        };
+        let r2 = radius * radius;
+        if self.tree.size() > 0 {
+            for r in self
+                .tree
+                .query(&[p.x, p.y])
+                .nearest_n::<SquaredEuclidean<Real>>(k)
+                .within(r2)
+                .execute()
+            {
+                out.push((r.item, r.distance));
+            }
+        }
+        for &(q, item) in &self.overflow {
+            let d = (q - p).norm_squared();
+            if d <= r2 {
+                out.push((item, d));
+            }
+        }
+        out.sort_unstable_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+        out.truncate(k.get());
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -135,6 +173,13 @@ mod tests {
             got.sort_unstable();
             brute.sort_unstable();
             assert_eq!(got, brute);
+            let mut near = Vec::new();
+            index.nearest_within(p, 5, 7.5, &mut near);
+            assert_eq!(near.len(), out.len().min(5));
+            assert_eq!(
+                near.iter().map(|r| r.1).collect::<Vec<_>>(),
+                out.iter().take(5).map(|r| r.1).collect::<Vec<_>>()
+            );
         }
     }
 

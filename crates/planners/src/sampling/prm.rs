@@ -310,6 +310,48 @@ impl Roadmap {
         }
     }
 
+    /// The candidate neighbours of `p` in increasing distance (then index): all within the
+    /// radius without a neighbour limit, else a nearest-first batch of `want` of them.
+    fn candidates(&self, p: Point, want: usize, near: &mut Vec<(u32, Real)>) {
+        if self.connect.max_neighbors == usize::MAX {
+            self.index.within(p, self.connect.radius, near);
+        } else {
+            self.index
+                .nearest_within(p, want, self.connect.radius, near);
+        }
+    }
+
+    /// Calls `try_edge` on the candidate neighbours of `p` nearest first until it has
+    /// succeeded `max_neighbors` times (asking the k-d tree for more candidates as needed).
+    fn for_neighbors(
+        &self,
+        p: Point,
+        near: &mut Vec<(u32, Real)>,
+        mut try_edge: impl FnMut(u32) -> bool,
+    ) {
+        let limit = self.connect.max_neighbors;
+        let mut want = limit.saturating_mul(2).max(8);
+        let mut tried = 0usize;
+        let mut made = 0usize;
+        loop {
+            self.candidates(p, want, near);
+            for &(j, _) in &near[tried.min(near.len())..] {
+                if made >= limit {
+                    return;
+                }
+                if try_edge(j) {
+                    made += 1;
+                }
+            }
+            // All candidates in range were seen when the batch came back short.
+            if limit == usize::MAX || near.len() < want || made >= limit {
+                return;
+            }
+            tried = near.len();
+            want = want.saturating_mul(4);
+        }
+    }
+
     /// Adds node `q` and its edges to earlier nodes (Algorithm 3's inner loop).
     fn insert(
         &mut self,
@@ -318,28 +360,35 @@ impl Roadmap {
         near: &mut Vec<(u32, Real)>,
     ) -> u32 {
         let id = self.nodes.len() as u32;
-        self.index.within(q, self.connect.radius, near);
-        self.nodes.push(q);
-        self.adjacency.push(Vec::new());
-        self.components.push();
-        let mut made = 0usize;
-        for &(j, _) in near.iter() {
-            if made >= self.connect.max_neighbors {
-                break;
-            }
-            if self.connect.skip_connected && self.components.find(j) == self.components.find(id) {
-                continue;
+        let mut edges = Vec::new();
+        let mut checks = 0;
+        let skip = self.connect.skip_connected;
+        // Components are only read here (find with path halving needs &mut; a clone of
+        // the roots would cost more than the rare extra find), so collect first.
+        let mut components = std::mem::take(&mut self.components);
+        components.push();
+        self.for_neighbors(q, near, |j| {
+            if skip && components.find(j) == components.find(id) {
+                return false;
             }
             let pj = self.nodes[j as usize];
-            self.stats.edge_checks += 1;
+            checks += 1;
             if checker.segment_free(q, pj) {
-                let d = (pj - q).norm();
-                self.adjacency[id as usize].push((j, d));
-                self.adjacency[j as usize].push((id, d));
-                self.components.union(id, j);
-                self.edge_count += 1;
-                made += 1;
+                components.union(id, j);
+                edges.push((j, (pj - q).norm()));
+                true
+            } else {
+                false
             }
+        });
+        self.components = components;
+        self.stats.edge_checks += checks;
+        self.nodes.push(q);
+        self.adjacency.push(Vec::new());
+        for (j, d) in edges {
+            self.adjacency[id as usize].push((j, d));
+            self.adjacency[j as usize].push((id, d));
+            self.edge_count += 1;
         }
         self.index.add(q, id);
         id
@@ -420,18 +469,17 @@ impl Roadmap {
         let mut stats = PlanStats::default();
         let mut near = Vec::new();
         let mut links = |p: Point, stats: &mut PlanStats| {
-            self.index.within(p, self.connect.radius, &mut near);
             let mut out = Vec::new();
-            for &(j, _) in &near {
-                if out.len() >= self.connect.max_neighbors {
-                    break;
-                }
+            self.for_neighbors(p, &mut near, |j| {
                 let pj = self.nodes[j as usize];
                 stats.iterations += 1;
                 if checker.segment_free(p, pj) {
                     out.push((j, (pj - p).norm()));
+                    true
+                } else {
+                    false
                 }
-            }
+            });
             out
         };
         let start_links = links(start, &mut stats);
