@@ -4,6 +4,7 @@
 //! maps outcomes to exit codes (0 success, 1 a failed evaluation such as "no path", 2 bad input).
 #![allow(clippy::print_stdout, clippy::print_stderr)]
 
+mod compare;
 mod exit;
 mod fis;
 mod mission;
@@ -37,6 +38,8 @@ enum Command {
     Run(run::RunArgs),
     /// Score a logged run (vehicle-sim CSV or MOOS-IvP .alog) as a task of a scenario.
     Score(score::ScoreArgs),
+    /// Run a planner study over seeds: success, length and time tables, sweeps as CSV/SVG.
+    Compare(compare::CompareArgs),
 }
 
 fn main() -> ExitCode {
@@ -47,6 +50,7 @@ fn main() -> ExitCode {
         Command::Plan(args) => plan::run(args),
         Command::Run(args) => run::run(args),
         Command::Score(args) => score::run(args),
+        Command::Compare(args) => compare::run(args),
     };
     exit::finish(outcome)
 }

@@ -35,7 +35,7 @@ pub struct PlanArgs {
     /// The map: a map TOML with start and goal, a Moving AI `.map`, or a ROS `map.yaml`.
     pub map: PathBuf,
     /// The planner: astar, jps, dijkstra, theta-star, lazy-theta-star, rrt, rrt-star,
-    /// rrt-connect, prm, prm-star, ...
+    /// rrt-connect, prm, prm-star, pfm, hybrid.
     #[arg(long, default_value = "astar")]
     pub planner: String,
     /// Start `X,Y`: Moving AI cell coordinates (y from the top) for a `.map`, metres
@@ -48,10 +48,15 @@ pub struct PlanArgs {
     /// A planner parameter `name=value` (repeatable); see the planner's `…Params` docs.
     #[arg(long = "param", value_name = "NAME=VALUE")]
     pub params: Vec<String>,
+    /// Random seed of a sampling planner (rrt, rrt-star, rrt-connect, prm, prm-star): the
+    /// same seed gives the same path. Shorthand for `--param seed=N`.
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
     /// The plan may end this many metres from the goal (sampling planners).
     #[arg(long, default_value_t = 0.0)]
     pub goal_tolerance: f64,
-    /// Draw the grid, the inflated obstacles and the path to this SVG file.
+    /// Draw the grid, the inflated obstacles and the path to this SVG file; sampling
+    /// planners add their tree or roadmap, pfm and hybrid their vector field as arrows.
     #[arg(long, value_name = "FILE")]
     pub svg: Option<PathBuf>,
     /// Print `{"planner", "length", "expansions", "time_ms", "waypoints"}` as JSON.
@@ -160,6 +165,20 @@ fn parameters(map: &Map, planner: &str, args: &[String]) -> anyhow::Result<Vec<(
     Ok(merged.into_iter().collect())
 }
 
+/// Planners whose `record_explored` is switched on for `--svg` (trees, roadmaps, fields).
+const DRAWS_EXPLORED: &[&str] = &[
+    "rrt",
+    "rrt-star",
+    "rrt-connect",
+    "prm",
+    "prm-star",
+    "pfm",
+    "hybrid",
+];
+
+/// Planners whose recorded segments are a vector field, drawn as arrows.
+const FIELD_PLANNERS: &[&str] = &["pfm", "hybrid"];
+
 /// Exit code 1 for a search that ran and failed, 2 for input the planner rejects.
 fn plan_failure(e: PlanError) -> Failure {
     match e {
@@ -177,7 +196,18 @@ pub fn run(args: PlanArgs) -> Outcome {
     let map = &loaded.map;
     let start = endpoint(&loaded, args.start, map.start(), "start").map_err(bad_input)?;
     let goal = endpoint(&loaded, args.goal, map.goal(), "goal").map_err(bad_input)?;
-    let params = parameters(map, &args.planner, &args.params).map_err(bad_input)?;
+    let mut params = parameters(map, &args.planner, &args.params).map_err(bad_input)?;
+    if let Some(seed) = args.seed {
+        params.retain(|(k, _)| k != "seed");
+        params.push(("seed".into(), seed.to_string()));
+    }
+    // Trees, roadmaps and fields are recorded only when they will be drawn.
+    if args.svg.is_some()
+        && DRAWS_EXPLORED.contains(&args.planner.as_str())
+        && !params.iter().any(|(k, _)| k == "record_explored")
+    {
+        params.push(("record_explored".into(), "true".into()));
+    }
     let pairs: Vec<(&str, &str)> = params
         .iter()
         .map(|(k, v)| (k.as_str(), v.as_str()))
@@ -204,8 +234,26 @@ pub fn run(args: PlanArgs) -> Outcome {
 
     if let Some(path) = &args.svg {
         let mut drawing = SvgMap::new(map.geometry()).map(map);
-        if let Some(edges) = &plan.explored {
-            drawing = drawing.edges(edges, "#bbbbbb");
+        match &plan.explored {
+            // pfm and hybrid record their field: one segment per cell along the force.
+            Some(segments) if FIELD_PLANNERS.contains(&args.planner.as_str()) => {
+                let g = map.geometry();
+                let stride = (g.width().max(g.height()) as usize).div_ceil(50).max(1);
+                let arrows: Vec<(Point, grid::Vector)> = segments
+                    .iter()
+                    .filter(|[a, _]| {
+                        g.world_to_cell(*a).is_some_and(|c| {
+                            (c.x as usize).is_multiple_of(stride)
+                                && (c.y as usize).is_multiple_of(stride)
+                        })
+                    })
+                    .map(|[a, b]| (*a, b - a))
+                    .collect();
+                let length = 0.8 * stride as f64 * g.resolution();
+                drawing = drawing.arrows(&arrows, length, "#7a9cc6");
+            }
+            Some(edges) => drawing = drawing.edges(edges, "#bbbbbb"),
+            None => {}
         }
         drawing
             .path(&plan.waypoints, &PathStyle::labelled(planner.name()))

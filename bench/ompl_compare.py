@@ -1,0 +1,223 @@
+#!/usr/bin/env python3
+"""Side-by-side time to first solution: our RRT, RRT-Connect and PRM against OMPL's.
+
+Runs our side (the `sampling_compare` example of crates/planners, release build), which
+writes the problems - occupancy rows, start, goal, RRT range - and our per-seed results to
+JSON; then solves the same problems with OMPL 2.0.1 from PyPI: a 2-D real vector space over
+the grid's bounds, the validity checker a Python callback over the same occupancy data (a
+state is valid when the cell containing it is free), the discrete motion validator at a
+0.25 m step, RRT and RRT-Connect with the same range and goal bias, PRM with its default 10
+nearest neighbours. Both sides apply the same greedy shortcutting (from each kept point, as
+far along the path as the straight segment stays valid): ours with our exact checker, and
+OMPL's paths twice, with OMPL's own motion validator and with our very shortcut code and
+exact checker (the `--shortcut` mode of the example), so the lengths compare like for like.
+Reported: the median over the seeds of the best of three timings, and the median path
+length after shortcutting.
+
+OMPL seeds its global generator once per process, so every (map, seed) runs in its own
+process (three times, for the best-of-three timing and to see whether it repeats); each
+planner solves once unmeasured first, so first-call costs are not counted.
+
+Usage: bench/ompl_compare.sh [--seeds N] [--maps name,name] (the wrapper makes the venv).
+"""
+import argparse
+import json
+import math
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+PLANNERS = ["rrt", "rrt-connect", "prm"]
+
+
+def shortcut(points, visible):
+    """The same greedy shortcut as planners::path::shortcut."""
+    if not points:
+        return []
+    out = [points[0]]
+    anchor = 0
+    while anchor + 1 < len(points):
+        reach = anchor + 1
+        while reach + 1 < len(points) and visible(points[anchor], points[reach + 1]):
+            reach += 1
+        out.append(points[reach])
+        anchor = reach
+    return out
+
+
+def length(points):
+    return sum(math.dist(a, b) for a, b in zip(points, points[1:]))
+
+
+def worker(json_path, case_index, seed):
+    """Solves one case with every planner for one seed; prints one JSON line."""
+    from ompl import base as ob, geometric as og, util as ou
+
+    ou.setLogLevel(ou.LogLevel.LOG_NONE)
+    ou.RNG.setSeed(seed + 1)  # OMPL rejects seed 0
+    with open(json_path) as f:
+        case = json.load(f)["cases"][case_index]
+    w, h = case["width"], case["height"]
+    ox, oy = case["origin"]
+    res = case["resolution"]
+    rows = [r.encode() for r in case["rows"]]
+    free = ord("1")
+
+    def valid(s):
+        cx = math.floor((s[0] - ox) / res)
+        cy = math.floor((s[1] - oy) / res)
+        return 0 <= cx < w and 0 <= cy < h and rows[cy][cx] == free
+
+    space = ob.RealVectorStateSpace(2)
+    bounds = ob.RealVectorBounds(2)
+    bounds.setLow(0, ox)
+    bounds.setHigh(0, ox + w * res)
+    bounds.setLow(1, oy)
+    bounds.setHigh(1, oy + h * res)
+    space.setBounds(bounds)
+    result = {}
+    for name in PLANNERS:
+        ss = og.SimpleSetup(space)
+        ss.setStateValidityChecker(valid)
+        start = space.allocState()
+        start[0], start[1] = case["start"]
+        goal = space.allocState()
+        goal[0], goal[1] = case["goal"]
+        ss.setStartAndGoalStates(start, goal)
+        si = ss.getSpaceInformation()
+        si.setStateValidityCheckingResolution(0.25 / space.getMaximumExtent())
+        if name == "rrt":
+            planner = og.RRT(si)
+            planner.setRange(case["range"])
+            planner.setGoalBias(0.05)
+        elif name == "rrt-connect":
+            planner = og.RRTConnect(si)
+            planner.setRange(case["range"])
+        else:
+            planner = og.PRM(si)
+        ss.setPlanner(planner)
+        ss.setup()
+        # One unmeasured solve first, so the timing excludes first-call costs (allocation,
+        # binding setup); the measured solve continues the seeded random stream.
+        ss.solve(120.0)
+        ss.clear()
+        t = time.perf_counter()
+        status = ss.solve(120.0)
+        ms = (time.perf_counter() - t) * 1e3
+        if not ss.haveExactSolutionPath():
+            result[name] = {"ms": ms, "solved": False}
+            continue
+        path = ss.getSolutionPath()
+        states = [path.getState(i) for i in range(path.getStateCount())]
+        points = [(s[0], s[1]) for s in states]
+        index = {p: s for p, s in zip(points, states)}
+        short = shortcut(points, lambda a, b: si.checkMotion(index[a], index[b]))
+        result[name] = {
+            "ms": ms,
+            "solved": True,
+            "status": str(status),
+            "length": length(points),
+            "shortcut": length(short),
+            "path": points,
+        }
+    print(json.dumps(result), flush=True)
+    sys.stdout.flush()
+    os._exit(0)  # skip nanobind's leak report at interpreter exit
+
+
+def run_ours(json_path, seeds):
+    cmd = [
+        "cargo", "run", "--release", "-q", "-p", "planners", "--example", "sampling_compare",
+        "--", json_path, str(seeds),
+    ]
+    print("ours:", " ".join(cmd), file=sys.stderr)
+    subprocess.run(cmd, cwd=ROOT, check=True)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--seeds", type=int, default=20)
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--maps", default="", help="comma-separated case names (default: all)")
+    ap.add_argument("--json", default=os.path.join(HERE, "out", "sampling_compare.json"))
+    ap.add_argument("--skip-ours", action="store_true", help="reuse the JSON of an earlier run")
+    ap.add_argument("--worker", nargs=2, type=int, metavar=("CASE", "SEED"), help=argparse.SUPPRESS)
+    args = ap.parse_args()
+    if args.worker:
+        worker(args.json, *args.worker)
+        return
+    os.makedirs(os.path.dirname(args.json), exist_ok=True)
+    if not args.skip_ours:
+        run_ours(args.json, args.seeds)
+    with open(args.json) as f:
+        cases = json.load(f)["cases"]
+    wanted = set(filter(None, args.maps.split(",")))
+    rows = []
+    for ci, case in enumerate(cases):
+        if wanted and case["name"] not in wanted:
+            continue
+        ompl = {p: {"ms": [], "shortcut": [], "paths": [], "repeats": True, "failed": 0} for p in PLANNERS}
+        for seed in range(args.seeds):
+            runs = []
+            for _ in range(args.repeats):
+                out = subprocess.run(
+                    [sys.executable, __file__, "--json", args.json, "--worker", str(ci), str(seed)],
+                    capture_output=True, text=True, check=True,
+                ).stdout
+                runs.append(json.loads(out.strip().splitlines()[-1]))
+            for p in PLANNERS:
+                rs = [r[p] for r in runs]
+                if not all(r["solved"] for r in rs):
+                    ompl[p]["failed"] += 1
+                    continue
+                ompl[p]["ms"].append(min(r["ms"] for r in rs))
+                ompl[p]["shortcut"].append(rs[0]["shortcut"])
+                ompl[p]["paths"].append(rs[0]["path"])
+                ompl[p]["repeats"] &= all(r["path"] == rs[0]["path"] for r in rs)
+            print(f"  {case['name']} seed {seed} done", file=sys.stderr)
+        # OMPL's paths shortcut by our code with our exact checker: the same shortcutting.
+        paths_json = os.path.join(os.path.dirname(args.json), "ompl_paths.json")
+        lengths_json = os.path.join(os.path.dirname(args.json), "ompl_ours_shortcut.json")
+        with open(paths_json, "w") as f:
+            json.dump({case["name"]: {p: ompl[p]["paths"] for p in PLANNERS}}, f)
+        subprocess.run(
+            ["cargo", "run", "--release", "-q", "-p", "planners", "--example", "sampling_compare",
+             "--", "--shortcut", paths_json, lengths_json],
+            cwd=ROOT, check=True,
+        )
+        with open(lengths_json) as f:
+            exact = json.load(f)[case["name"]]
+        for p in PLANNERS:
+            ours = case["ours"][p]
+            o = ompl[p]
+            ours_ms = statistics.median(ours["ms"])
+            ompl_ms = statistics.median(o["ms"]) if o["ms"] else float("nan")
+            rows.append({
+                "map": case["name"], "planner": p,
+                "ours_ms": ours_ms, "ompl_ms": ompl_ms, "speedup": ompl_ms / ours_ms,
+                "ours_len": statistics.median(ours["shortcut"]),
+                "ompl_len": statistics.median(o["shortcut"]) if o["shortcut"] else float("nan"),
+                "ompl_exact_len": statistics.median(exact[p]) if exact[p] else float("nan"),
+                "ours_repeats": ours["reproducible"], "ompl_repeats": o["repeats"],
+                "ompl_failed": o["failed"],
+            })
+    print()
+    print(f"median of {args.seeds} seeds (time: best of {args.repeats}; length after the same greedy shortcutting)")
+    print("OMPL length: shortcut by OMPL's own 0.25 m motion validator / by our shortcut code and exact checker")
+    print("| map | planner | ours ms | OMPL ms | speedup | ours length m | OMPL length m | repeats (ours / OMPL) |")
+    print("|---|---|---:|---:|---:|---:|---:|---|")
+    for r in rows:
+        failed = f", OMPL failed {r['ompl_failed']}" if r["ompl_failed"] else ""
+        print(
+            f"| {r['map']} | {r['planner']} | {r['ours_ms']:.3f} | {r['ompl_ms']:.3f} | {r['speedup']:.1f}x "
+            f"| {r['ours_len']:.2f} | {r['ompl_len']:.2f} / {r['ompl_exact_len']:.2f} | {'yes' if r['ours_repeats'] else 'no'} / "
+            f"{'yes' if r['ompl_repeats'] else 'no'}{failed} |"
+        )
+
+
+if __name__ == "__main__":
+    main()

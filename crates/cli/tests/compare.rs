@@ -1,0 +1,291 @@
+//! `perform-cli compare` (planner studies) and `perform-cli plan` with the sampling,
+//! potential-field and hybrid planners (seeds, drawn trees and fields).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+fn repo(rel: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(rel)
+}
+
+fn cli(sub: &str, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_perform-cli"))
+        .arg(sub)
+        .args(args)
+        .output()
+        .expect("cannot run perform-cli")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn temp_dir() -> PathBuf {
+    static N: AtomicUsize = AtomicUsize::new(0);
+    let dir = std::env::temp_dir().join(format!(
+        "perform-cli-compare-{}-{}",
+        std::process::id(),
+        N.fetch_add(1, Ordering::Relaxed)
+    ));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// CSV rows without the header, split into fields (no quoted commas in these studies).
+fn rows(csv: &str) -> Vec<Vec<String>> {
+    csv.lines()
+        .skip(1)
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect()
+}
+
+#[test]
+fn table_2_1_study_reports_every_planner_on_every_map() {
+    let dir = temp_dir();
+    let csv = dir.join("runs.csv");
+    let figures = dir.join("figures");
+    let study = repo("fixtures/ch2-table-2.1.toml");
+    let o = cli(
+        "compare",
+        &[
+            s(&study),
+            "--seeds",
+            "3",
+            "--csv",
+            s(&csv),
+            "--svg",
+            s(&figures),
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    for map in ["ch2 two obstacles", "ch2 u-shape", "ch2 three obstacles"] {
+        for planner in ["A*", "RRT", "PRM"] {
+            assert!(
+                out.contains(&format!("| {map} | {planner} | 3/3 |")),
+                "{map} {planner}:\n{out}"
+            );
+        }
+        let file = figures.join(format!("{}-paths.svg", map.replace(' ', "-")));
+        let svg = std::fs::read_to_string(&file).unwrap_or_else(|_| panic!("{file:?}"));
+        assert!(svg.contains("RRT") && svg.contains("PRM") && svg.contains("A*"));
+    }
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.starts_with("map,planner,label,series_param,series_value,x_param,x_value,seed,success,length_m,time_ms,expansions,error\n"));
+    let runs = rows(&text);
+    assert_eq!(runs.len(), 3 * 3 * 3);
+    // A* is deterministic: every seed gives the same length; its 10 m connection distance
+    // makes it shorter than the octile optimum would be.
+    let astar: Vec<&Vec<String>> = runs.iter().filter(|r| r[1] == "astar").collect();
+    assert!(
+        astar
+            .iter()
+            .all(|r| r[9] == astar[0][9] || r[0] != astar[0][0])
+    );
+    // Seeds 0, 1, 2 for each sampling planner, and the study repeats bit for bit.
+    assert_eq!(
+        runs.iter()
+            .filter(|r| r[1] == "rrt")
+            .map(|r| r[7].as_str())
+            .collect::<Vec<_>>()[..3],
+        ["0", "1", "2"]
+    );
+    let again = dir.join("again.csv");
+    let o = cli("compare", &[s(&study), "--seeds", "3", "--csv", s(&again)]);
+    assert!(o.status.success());
+    let lengths = |t: &str| rows(t).iter().map(|r| r[9].clone()).collect::<Vec<_>>();
+    assert_eq!(
+        lengths(&text),
+        lengths(&std::fs::read_to_string(&again).unwrap())
+    );
+}
+
+#[test]
+fn sweeps_write_csv_and_charts() {
+    let dir = temp_dir();
+    let study = dir.join("sweep.toml");
+    let map = repo("fixtures/maps/ch2-u-shape.toml");
+    std::fs::write(
+        &study,
+        format!(
+            "name = \"tiny sweep\"\nseeds = 2\nmaps = [{map:?}]\n\n[[sweeps]]\nplanner = \"prm\"\nx = {{ name = \"nodes\", values = [100, 300] }}\nseries = {{ name = \"connection_distance\", values = [5.0, 10.0] }}\n\n[[sweeps]]\nplanner = \"astar\"\nlabel = \"A star\"\nx = {{ name = \"connection_distance\", values = [1.5, 10.0] }}\n",
+            map = s(&map)
+        ),
+    )
+    .unwrap();
+    let csv = dir.join("sweep.csv");
+    let figures = dir.join("fig");
+    let o = cli(
+        "compare",
+        &[s(&study), "--csv", s(&csv), "--svg", s(&figures)],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let runs = rows(&std::fs::read_to_string(&csv).unwrap());
+    assert_eq!(runs.len(), 2 * 2 * 2 + 2 * 2);
+    let prm: Vec<_> = runs.iter().filter(|r| r[1] == "prm").collect();
+    assert!(
+        prm.iter()
+            .all(|r| r[3] == "connection_distance" && r[5] == "nodes")
+    );
+    assert_eq!(
+        prm.iter()
+            .filter(|r| r[4] == "5.0" && r[6] == "100")
+            .count(),
+        2
+    );
+    for f in [
+        "ch2-u-shape-prm-nodes-time.svg",
+        "ch2-u-shape-prm-nodes-length.svg",
+        "ch2-u-shape-prm-nodes-success.svg",
+        "ch2-u-shape-prm-nodes-paths.svg",
+        "ch2-u-shape-a-star-connection-distance-time.svg",
+    ] {
+        let svg =
+            std::fs::read_to_string(figures.join(f)).unwrap_or_else(|_| panic!("{f} missing"));
+        assert!(svg.starts_with("<svg"), "{f}");
+    }
+    let chart = std::fs::read_to_string(figures.join("ch2-u-shape-prm-nodes-time.svg")).unwrap();
+    assert!(
+        chart.contains("connection_distance 5.0") && chart.contains("connection_distance 10.0")
+    );
+    assert!(stdout(&o).contains("sweep prm"));
+}
+
+#[test]
+fn bad_studies_are_exit_code_2_with_the_reason() {
+    let dir = temp_dir();
+    let map = repo("fixtures/maps/ch2-u-shape.toml");
+    let cases = [
+        (
+            format!("maps = [{:?}]\n[[planners]]\nname = \"a-star\"\n", s(&map)),
+            "unknown planner",
+        ),
+        (
+            format!(
+                "maps = [{:?}]\n[[planners]]\nname = \"rrt\"\nparams = {{ step = 5 }}\n",
+                s(&map)
+            ),
+            "connection_distance",
+        ),
+        (format!("maps = [{:?}]\nplanerz = 3\n", s(&map)), "line 2"),
+        (
+            "maps = [\"nowhere.toml\"]\n[[planners]]\nname = \"rrt\"\n".to_string(),
+            "nowhere.toml",
+        ),
+        (format!("maps = [{:?}]\n", s(&map)), "at least one"),
+    ];
+    for (k, (text, needle)) in cases.iter().enumerate() {
+        let study = dir.join(format!("bad{k}.toml"));
+        std::fs::write(&study, text).unwrap();
+        let o = cli("compare", &[s(&study)]);
+        assert_eq!(o.status.code(), Some(2), "case {k}: {}", stderr(&o));
+        assert!(stderr(&o).contains(needle), "case {k}: {}", stderr(&o));
+    }
+}
+
+fn waypoints(o: &Output) -> serde_json::Value {
+    let v: serde_json::Value = serde_json::from_str(stdout(o).trim()).expect("JSON");
+    v["waypoints"].clone()
+}
+
+#[test]
+fn plan_takes_a_seed_and_repeats_it() {
+    let map = repo("fixtures/maps/ch2-three-obstacles.toml");
+    for planner in ["rrt", "rrt-star", "rrt-connect", "prm", "prm-star"] {
+        let a = cli(
+            "plan",
+            &[s(&map), "--planner", planner, "--seed", "7", "--json"],
+        );
+        assert!(a.status.success(), "{planner}: {}", stderr(&a));
+        let b = cli(
+            "plan",
+            &[s(&map), "--planner", planner, "--seed", "7", "--json"],
+        );
+        let c = cli(
+            "plan",
+            &[s(&map), "--planner", planner, "--seed", "8", "--json"],
+        );
+        assert_eq!(waypoints(&a), waypoints(&b), "{planner}");
+        assert_ne!(waypoints(&a), waypoints(&c), "{planner}");
+        let v: serde_json::Value = serde_json::from_str(stdout(&a).trim()).unwrap();
+        assert_eq!(v["planner"], planner);
+        assert_eq!(v["waypoints"][0], serde_json::json!([0.0, 0.0]));
+        assert_eq!(
+            v["waypoints"].as_array().unwrap().last().unwrap(),
+            &serde_json::json!([49.0, 99.0])
+        );
+    }
+    // --seed and --param seed= are the same thing.
+    let a = cli(
+        "plan",
+        &[s(&map), "--planner", "rrt", "--seed", "3", "--json"],
+    );
+    let b = cli(
+        "plan",
+        &[s(&map), "--planner", "rrt", "--param", "seed=3", "--json"],
+    );
+    assert_eq!(waypoints(&a), waypoints(&b));
+}
+
+#[test]
+fn plan_svg_draws_trees_roadmaps_and_fields() {
+    let dir = temp_dir();
+    let map = repo("fixtures/maps/ch2-u-shape.toml");
+    for planner in ["rrt", "prm"] {
+        let svg = dir.join(format!("{planner}.svg"));
+        let o = cli("plan", &[s(&map), "--planner", planner, "--svg", s(&svg)]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let text = std::fs::read_to_string(&svg).unwrap();
+        assert!(text.contains("class=\"edges\""), "{planner}: no tree drawn");
+    }
+    let u = repo("fixtures/ch3-u-shape/map.toml");
+    let svg = dir.join("hybrid.svg");
+    let o = cli("plan", &[s(&u), "--planner", "hybrid", "--svg", s(&svg)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("class=\"arrows\""), "hybrid: no field drawn");
+    // Without --svg nothing is recorded (and the JSON is the same shape).
+    let o = cli("plan", &[s(&u), "--planner", "hybrid", "--json"]);
+    assert!(o.status.success());
+}
+
+#[test]
+fn pfm_trapped_in_the_u_is_exit_code_1() {
+    let u = repo("fixtures/ch3-u-shape/map.toml");
+    let o = cli("plan", &[s(&u), "--planner", "pfm"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("local minimum"), "{}", stderr(&o));
+    let o = cli("plan", &[s(&u), "--planner", "hybrid"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("planner     hybrid"));
+    // Harbour from the PNG + map.yaml, with the gains that leave the cove (README).
+    let harbour = repo("fixtures/ch3-harbour/map.yaml");
+    let o = cli(
+        "plan",
+        &[
+            s(&harbour),
+            "--planner",
+            "pfm",
+            "--start",
+            "24,54",
+            "--goal",
+            "24,87",
+            "--param",
+            "alpha=100",
+            "--param",
+            "beta=20000",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+}
