@@ -232,10 +232,7 @@ pub fn tables(scenario: &Scenario, set: &RunSet) -> String {
                 }
                 row.push(fmt_score(m));
             }
-            _ => row.push(format!(
-                "failed: {}",
-                r.error.as_deref().unwrap_or("not scored")
-            )),
+            _ => row.push("failed: see the error below".into()),
         }
         rows.push(row);
     }

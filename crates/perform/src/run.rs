@@ -612,6 +612,7 @@ fn score_only(scenario: &Scenario, instance: u32, seed: u64, inst: &Instance) ->
         node = next.map_or(MissionNode::End, |(_, n)| n);
         guard += 1;
     }
+    unflown_metrics(scenario, &mut r);
     score_run(scenario, &mut r, None);
     r
 }
@@ -887,7 +888,7 @@ fn setup<'a>(
     let length = scenario.vehicle.config.length;
     let speed = autonomy.speed.or(scenario.vehicle.speed).unwrap_or(0.5);
     let los = LosParams {
-        lookahead: 2.0 * length,
+        lookahead: scenario.vehicle.lookahead.unwrap_or(2.0 * length),
         acceptance_radius: 0.5,
         speed,
         integral_gain: 0.0,
@@ -1073,7 +1074,14 @@ struct Replanner<'c, 'a> {
     station: Option<(Point, StationKeepingParams)>,
     replans: usize,
     warnings: Vec<String>,
+    /// Failed replans, and the time before which no new attempt is made.
+    failures: usize,
+    retry_after: Real,
 }
+
+/// Seconds to wait after a failed replan before trying again: detections keep arriving at
+/// the sensor rate, and replanning on each would only fail the same way.
+const REPLAN_RETRY: Real = 2.0;
 
 /// The index in `path` of each via point (the first vertex at or after the previous one
 /// within a micrometre of it).
@@ -1176,7 +1184,7 @@ impl ReplanHook<OccupancyGrid> for Replanner<'_, '_> {
             }
             blocked = !self.ctx.plan_grid.segment_free(w[0], w[1]);
         }
-        if !blocked {
+        if !blocked || rc.t < self.retry_after {
             return None;
         }
         let remaining: Vec<Point> = self
@@ -1204,8 +1212,12 @@ impl ReplanHook<OccupancyGrid> for Replanner<'_, '_> {
                 }
             }
             Err(e) => {
-                self.warnings
-                    .push(format!("t = {:.1} s: replanning failed: {e}", rc.t));
+                self.failures += 1;
+                self.retry_after = rc.t + REPLAN_RETRY;
+                if self.failures == 1 {
+                    self.warnings
+                        .push(format!("t = {:.1} s: replanning failed: {e}", rc.t));
+                }
                 None
             }
         }
@@ -1347,11 +1359,19 @@ fn fly_task(
         station,
         replans: 0,
         warnings: Vec::new(),
+        failures: 0,
+        retry_after: Real::NEG_INFINITY,
     };
     let guidance = hook.guidance()?;
     let out = sim.run_with(guidance, &mut layer, &mut hook);
     let replans = hook.replans;
-    let warnings = std::mem::take(&mut hook.warnings);
+    let mut warnings = std::mem::take(&mut hook.warnings);
+    if hook.failures > 1 {
+        warnings.push(format!(
+            "replanning failed {} times in all; the vehicle kept its last path",
+            hook.failures
+        ));
+    }
     drop(hook);
     ctx.layer = layer;
     let out = out.map_err(|e| PerformError::InvalidValue {
@@ -1573,7 +1593,17 @@ fn task_metrics(
         let Some(w) = track.window(t0, t1) else {
             continue;
         };
-        let planned: Vec<Point> = tr.planned.iter().map(|p| Point::new(p[0], p[1])).collect();
+        // The reference for path percent error and cross-track error: the desired lawnmower
+        // for a survey (from where the task began), the autonomy's own first plan otherwise.
+        let planned: Vec<Point> = match &inst.flights[i] {
+            Flight::Survey { survey, .. } => {
+                let mut p = vec![w.samples()[0].position];
+                p.extend(survey.waypoints.iter().copied());
+                dedup(&mut p);
+                p
+            }
+            _ => tr.planned.iter().map(|p| Point::new(p[0], p[1])).collect(),
+        };
         let g = &spec.geometry;
         let (survey_lines, line_tol, cov, goal, station) = match &inst.flights[i] {
             Flight::Survey {
@@ -1643,26 +1673,7 @@ fn task_metrics(
         tr.metrics
             .insert("replans".into(), MetricValue::Number(tr.replans as Real));
     }
-    // Unflown tasks with a search list still get detection metrics.
-    for (tr, spec) in result.tasks.iter_mut().zip(&scenario.tasks) {
-        if tr.flown {
-            continue;
-        }
-        let g = &spec.geometry;
-        if let Some(o) = &g.object {
-            let truth = Point::new(o[0].nominal(), o[1].nominal());
-            if let Some(r) =
-                metrics::detection_metrics(&g.detections, truth, g.match_radius.unwrap_or(5.0), 0.0)
-            {
-                let num = |v: Real| MetricValue::Number(v);
-                tr.metrics
-                    .insert("detection_rank".into(), num(r.rank as Real));
-                tr.metrics
-                    .insert("detection_location_error".into(), num(r.location_error));
-                tr.metrics.insert("detection_time".into(), num(r.time));
-            }
-        }
-    }
+    unflown_metrics(scenario, result);
     for o in &mut result.objectives {
         let lines = (!all_lines.is_empty()).then(|| {
             let (tol, cov) = survey_params.unwrap_or((0.0, 1.0));
@@ -1682,6 +1693,29 @@ fn task_metrics(
             .insert("completed".into(), MetricValue::Bool(completed));
     }
     Ok(())
+}
+
+/// Detection metrics for tasks that are not flown but carry a search list (Case Study VI).
+fn unflown_metrics(scenario: &Scenario, result: &mut RunResult) {
+    for (tr, spec) in result.tasks.iter_mut().zip(&scenario.tasks) {
+        if tr.flown {
+            continue;
+        }
+        let g = &spec.geometry;
+        if let Some(o) = &g.object {
+            let truth = Point::new(o[0].nominal(), o[1].nominal());
+            if let Some(r) =
+                metrics::detection_metrics(&g.detections, truth, g.match_radius.unwrap_or(5.0), 0.0)
+            {
+                let num = |v: Real| MetricValue::Number(v);
+                tr.metrics
+                    .insert("detection_rank".into(), num(r.rank as Real));
+                tr.metrics
+                    .insert("detection_location_error".into(), num(r.location_error));
+                tr.metrics.insert("detection_time".into(), num(r.time));
+            }
+        }
+    }
 }
 
 // ---------------------------------------------------------------------------------------

@@ -33,7 +33,9 @@
 //! start = [1.0, 6.0]              # m, parameters
 //! heading = 0.0                   # rad, counter-clockwise from east, parameter (default 0)
 //! battery = 1.0                   # starting state of charge in [0, 1], parameter (default 1)
-//! speed = 0.5                     # cruise speed commanded by guidance, m/s (default: model's)
+//! speed = 0.5                     # cruise speed commanded by guidance, m/s (default 0.5)
+//! lookahead = 1.8                 # line-of-sight lookahead, m (default: twice the hull length)
+//! config = { battery = { warning_fraction = 0.25 } }  # overrides of the vehicle-sim preset
 //! position_uncertainty = 0.02     # m per position sample (eq 7.2; default 0)
 //!
 //! [current]                       # optional uniform current
@@ -437,8 +439,11 @@ pub struct VehicleSpec {
     pub heading: Param,
     /// Starting state of charge (parameter).
     pub battery: Param,
-    /// Cruise speed, m/s; `None` = the model's.
+    /// Cruise speed, m/s; `None` = 0.5 m/s.
     pub speed: Option<f64>,
+    /// Line-of-sight lookahead distance of the path follower, m; `None` = twice the hull
+    /// length. Slow-turning vehicles need more.
+    pub lookahead: Option<f64>,
     /// Position uncertainty per sample, m (eq 7.2).
     pub position_uncertainty: f64,
 }
@@ -620,6 +625,7 @@ struct RawVehicle {
     heading: Option<Param>,
     battery: Option<Spanned<Param>>,
     speed: Option<Spanned<f64>>,
+    lookahead: Option<Spanned<f64>>,
     position_uncertainty: Option<Spanned<f64>>,
 }
 
@@ -1214,6 +1220,7 @@ impl Locator<'_> {
                 heading: Param::Value(0.0),
                 battery: Param::Value(1.0),
                 speed: None,
+                lookahead: None,
                 position_uncertainty: 0.0,
             });
         };
@@ -1257,6 +1264,16 @@ impl Locator<'_> {
         let position_uncertainty = self
             .non_negative(&vr.position_uncertainty, "vehicle.position_uncertainty")?
             .unwrap_or(0.0);
+        let lookahead = match &vr.lookahead {
+            None => None,
+            Some(s) if s.get_ref().is_finite() && *s.get_ref() > 0.0 => Some(*s.get_ref()),
+            Some(s) => {
+                return Err(self.at(
+                    s,
+                    format!("vehicle.lookahead must be > 0 m, got {}", s.get_ref()),
+                ));
+            }
+        };
         let model = vr
             .model
             .as_ref()
@@ -1301,6 +1318,7 @@ impl Locator<'_> {
             heading,
             battery,
             speed,
+            lookahead,
             position_uncertainty,
         })
     }

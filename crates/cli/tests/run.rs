@@ -1,0 +1,432 @@
+//! `perform-cli run`: every case-study fixture end to end (fast mode), the report, the files,
+//! reproducibility and exit codes.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn repo(rel: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(rel)
+}
+
+fn perform(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_perform-cli"))
+        .args(args)
+        .output()
+        .expect("cannot run perform-cli")
+}
+
+fn out_dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("perform-cli-run-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// Runs fixture `n` in fast mode into a fresh directory; returns the directory, the parsed
+/// report and stdout.
+fn run_fixture(n: u32, extra: &[&str]) -> (PathBuf, Value, String) {
+    let dir = out_dir(&format!("cs{n}{}", extra.join("")));
+    let scenario = repo(&format!("fixtures/case-study-{n}.toml"));
+    let mut args = vec![
+        "run",
+        scenario.to_str().unwrap(),
+        "--fast",
+        "--out",
+        dir.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let o = perform(&args);
+    let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(
+        o.status.success(),
+        "case study {n}: exit {:?}\nstdout:\n{stdout}\nstderr:\n{}",
+        o.status.code(),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let report: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
+    (dir, report, stdout)
+}
+
+fn score_of(v: &Value) -> (f64, f64, f64) {
+    let f = |k: &str| {
+        v[k].as_f64()
+            .unwrap_or_else(|| panic!("score lacks {k}: {v}"))
+    };
+    (f("lower"), f("upper"), f("crisp"))
+}
+
+/// Checks the report's invariants; returns `(autonomy, mission crisp)` per run.
+fn check_report(report: &Value, name: &str) -> Vec<(String, f64)> {
+    assert_eq!(report["schema_version"], 1);
+    assert_eq!(report["tool"]["name"], "perform");
+    assert_eq!(report["tool"]["version"], env!("CARGO_PKG_VERSION"));
+    assert_eq!(report["scenario"]["name"], name);
+    let hash = report["scenario"]["hash"].as_str().unwrap();
+    assert!(
+        hash.starts_with("sha256:") && hash.len() == 7 + 64,
+        "{hash}"
+    );
+    assert!(report["seed"].is_u64());
+    assert_eq!(report["fast"], true);
+    let runs = report["runs"].as_array().unwrap();
+    assert!(!runs.is_empty());
+    let mut out = Vec::new();
+    for r in runs {
+        assert_eq!(r["status"], "ok", "{}", r["error"]);
+        let autonomy = r["autonomy"].as_str().unwrap().to_string();
+        let (lo, hi, y) = score_of(&r["mission"]);
+        assert!(
+            lo <= y + 1e-9 && y <= hi + 1e-9,
+            "{autonomy}: {lo} {y} {hi}"
+        );
+        assert!((0.0..=10.0).contains(&y));
+        for t in r["tasks"].as_array().unwrap() {
+            if !t["score"].is_null() {
+                let (lo, hi, y) = score_of(&t["score"]);
+                assert!(
+                    lo <= y + 1e-9 && y <= hi + 1e-9,
+                    "{}: {lo} {y} {hi}",
+                    t["name"]
+                );
+                assert!(t["metrics"].is_object());
+            }
+        }
+        assert_eq!(r["score_tree"]["score"], r["mission"]);
+        out.push((autonomy, y));
+    }
+    out
+}
+
+fn files_in(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .map(|d| {
+            d.filter_map(|e| e.ok())
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .collect()
+        })
+        .unwrap_or_default();
+    v.sort();
+    v
+}
+
+#[test]
+fn case_study_1_runs_writes_every_output_and_scores_every_autonomy() {
+    let (dir, report, stdout) = run_fixture(1, &[]);
+    let runs = check_report(&report, "case-study-1");
+    let names: Vec<&str> = runs.iter().map(|r| r.0.as_str()).collect();
+    assert_eq!(names, ["PFM/A*", "PRM", "generic"]);
+    // The circuitous generic path scores lowest, as in Table 7.9.
+    let generic = runs[2].1;
+    assert!(
+        runs[0].1 > generic + 2.0 && runs[1].1 > generic + 2.0,
+        "{runs:?}"
+    );
+    // Tables: inputs and scores per autonomy, then the roll-up.
+    assert!(
+        stdout.contains("transit (fis:case-study-1-5set)"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("distance [total_distance]  cpa [cpa]"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("mission roll-up"), "{stdout}");
+    // Trajectories in vehicle-sim's CSV format, one per run, named in the report.
+    let r0 = &report["runs"][0];
+    let csv = dir.join(r0["trajectory_csv"].as_str().unwrap());
+    let log = vehicle_sim::TrajectoryLog::read_csv_file(&csv).unwrap();
+    assert!(log.records.len() > 100);
+    let distance = r0["tasks"][0]["metrics"]["total_distance"]
+        .as_f64()
+        .unwrap();
+    assert!(
+        (log.path_length() - distance).abs() < 1e-6,
+        "{} vs {distance}",
+        log.path_length()
+    );
+    assert_eq!(files_in(&dir.join("runs")).len(), 3);
+    let tables = files_in(&dir);
+    assert!(
+        tables.contains(&"scores.csv".to_string()) && tables.contains(&"metrics.csv".to_string())
+    );
+    let scores = std::fs::read_to_string(dir.join("scores.csv")).unwrap();
+    assert!(scores.starts_with("instance,autonomy,item,method,lower,upper,crisp\n"));
+    assert!(
+        scores.contains(",generic,transit,fis:case-study-1-5set,"),
+        "{scores}"
+    );
+    // Figures: the paths, each input's sets, the score surface, an output set per run.
+    let figs = files_in(&dir.join("figures"));
+    for f in [
+        "paths-0.svg",
+        "input-transit-distance.svg",
+        "input-transit-cpa.svg",
+        "surface-transit.svg",
+        "output-transit-0-pfm-a.svg",
+        "output-transit-0-generic.svg",
+    ] {
+        assert!(figs.contains(&f.to_string()), "{f} not in {figs:?}");
+    }
+    let surface = std::fs::read_to_string(dir.join("figures/surface-transit.svg")).unwrap();
+    assert!(surface.starts_with("<svg") && surface.contains("PRM"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn the_same_seed_gives_a_bit_identical_report_and_another_seed_differs() {
+    let (d1, r1, _) = run_fixture(1, &["--seed", "11", "--no-figures"]);
+    let (d2, r2, _) = run_fixture(1, &["--seed", "11", "--no-figures", "--json"]);
+    assert_eq!(r1, r2);
+    assert_eq!(r1["seed"], 11);
+    let c1 = std::fs::read(d1.join("runs/0-prm.csv")).unwrap();
+    let c2 = std::fs::read(d2.join("runs/0-prm.csv")).unwrap();
+    assert!(c1 == c2, "trajectory CSVs differ for the same seed");
+    let (d3, r3, _) = run_fixture(1, &["--seed", "12", "--no-figures"]);
+    // PRM's roadmap depends on the seed.
+    assert_ne!(r1["runs"][1]["tasks"], r3["runs"][1]["tasks"]);
+    for d in [d1, d2, d3] {
+        std::fs::remove_dir_all(&d).ok();
+    }
+}
+
+#[test]
+fn json_prints_the_report() {
+    let (dir, report, stdout) = run_fixture(6, &["--json"]);
+    let printed: Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(printed, report);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn case_study_2_detects_the_unknown_obstacles() {
+    let (dir, report, _) = run_fixture(2, &["--no-figures"]);
+    check_report(&report, "case-study-2");
+    for r in report["runs"].as_array().unwrap() {
+        let t = &r["tasks"][0];
+        assert_eq!(t["end"], "task-complete", "{}", r["autonomy"]);
+        // The vehicle never touched either obstacle.
+        assert!(
+            t["metrics"]["cpa"].as_f64().unwrap() > 0.5,
+            "{}",
+            r["autonomy"]
+        );
+    }
+    // PRM's first plan goes straight through the 2.2 m gap; the replanned route does not
+    // cross either obstacle, whatever way it goes.
+    let prm = &report["runs"][1]["tasks"][0];
+    assert!(prm["replans"].as_u64().unwrap() >= 1, "{prm}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn case_study_3_scores_the_survey_from_path_error_and_given_speed() {
+    let (dir, report, _) = run_fixture(3, &["--no-figures"]);
+    let runs = check_report(&report, "case-study-3");
+    for (r, speed) in report["runs"].as_array().unwrap().iter().zip([1.5, 2.5]) {
+        let m = &r["tasks"][0]["metrics"];
+        assert_eq!(m["average_speed"].as_f64(), Some(speed));
+        assert!(
+            r["tasks"][0]["given"]
+                .as_array()
+                .unwrap()
+                .contains(&Value::from("average_speed"))
+        );
+        assert!(m["path_percent_error"].as_f64().unwrap() >= 0.0);
+    }
+    // PFM/A* flies the lawnmower more closely than PRM's roadmap legs (Table 7.15's order).
+    let err = |i: usize| {
+        report["runs"][i]["tasks"][0]["metrics"]["path_percent_error"]
+            .as_f64()
+            .unwrap()
+    };
+    assert!(err(0) < err(1), "{} vs {}", err(0), err(1));
+    assert!(runs[0].1 > runs[1].1, "{runs:?}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn case_study_4_flies_transit_survey_transit_and_normalises_the_weights() {
+    let (dir, report, stdout) = run_fixture(4, &["--no-figures"]);
+    let runs = check_report(&report, "case-study-4");
+    assert_eq!(runs.len(), 2);
+    for r in report["runs"].as_array().unwrap() {
+        let tasks = r["tasks"].as_array().unwrap();
+        assert_eq!(tasks.len(), 3);
+        let events: Vec<&str> = tasks
+            .iter()
+            .map(|t| t["next_event"].as_str().unwrap())
+            .collect();
+        assert_eq!(
+            events,
+            [
+                "arrive-survey-region",
+                "finish-survey",
+                "arrive-recovery-point"
+            ]
+        );
+        // Eq 8.1 with the normalised 0.33 weights is the plain mean of the task scores.
+        let mean: f64 = tasks
+            .iter()
+            .map(|t| t["score"]["crisp"].as_f64().unwrap())
+            .sum::<f64>()
+            / 3.0;
+        assert!((r["mission"]["crisp"].as_f64().unwrap() - mean).abs() < 1e-9);
+        assert!(r["warnings"][0].as_str().unwrap().contains("sum to 0.99"));
+    }
+    assert!(stdout.contains("warning: weights of \"combined canonical tasks\" sum to 0.99"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn case_study_5_returns_home_on_the_battery_warning() {
+    let (dir, report, _) = run_fixture(5, &["--no-figures"]);
+    check_report(&report, "case-study-5");
+    let r = &report["runs"][0];
+    let tasks = r["tasks"].as_array().unwrap();
+    let last = tasks.last().unwrap();
+    assert_eq!(last["name"], "transit-to-recovery-point");
+    assert_eq!(last["end"], "task-complete");
+    // Some survey ended on the battery warning and went straight home.
+    let warned = tasks
+        .iter()
+        .find(|t| t["end"] == "battery-warning")
+        .expect("a task ended on the battery warning");
+    assert_eq!(warned["next_event"], "detect-battery-charge-warning");
+    let o = &r["objectives"][0]["metrics"];
+    let battery = o["battery_remaining"].as_f64().unwrap();
+    let completion = o["survey_completion"].as_f64().unwrap();
+    // Home above the 10 % rule, with part of the surveys undone.
+    assert!(battery > 10.0 && battery < 20.0, "{battery}");
+    assert!(completion > 30.0 && completion < 100.0, "{completion}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn case_study_6_rolls_up_two_platforms_as_eqs_8_10_to_8_12() {
+    let (dir, report, _) = run_fixture(6, &["--no-figures"]);
+    check_report(&report, "case-study-6");
+    let r = &report["runs"][0];
+    let tree = &r["score_tree"];
+    let child = |name: &str| {
+        tree["children"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["name"] == name)
+            .unwrap()
+            .clone()
+    };
+    let (asv, auv) = (child("asv"), child("auv"));
+    // As given: 0.167 per ASV task (summing to 1.002), 0.25 per AUV task, 0.5 per platform.
+    let sum = |g: &Value, w: f64| -> f64 {
+        g["children"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| w * c["score"]["crisp"].as_f64().unwrap())
+            .sum()
+    };
+    assert!((asv["score"]["crisp"].as_f64().unwrap() - sum(&asv, 0.167)).abs() < 1e-9);
+    assert!((auv["score"]["crisp"].as_f64().unwrap() - sum(&auv, 0.25)).abs() < 1e-9);
+    let mission = r["mission"]["crisp"].as_f64().unwrap();
+    let expect = 0.5 * asv["score"]["crisp"].as_f64().unwrap()
+        + 0.5 * auv["score"]["crisp"].as_f64().unwrap();
+    assert!((mission - expect).abs() < 1e-9);
+    // The reconstructed systems land near Table 8.9, so the mission is near eq 8.12's 7.96.
+    assert!((mission - 7.96).abs() < 0.15, "{mission}");
+    let deploy = r["tasks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|t| t["name"] == "deploy-auv")
+        .unwrap();
+    assert_eq!(
+        deploy["score"],
+        serde_json::json!({"lower": 10.0, "upper": 10.0, "crisp": 10.0})
+    );
+    let search = r["tasks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|t| t["name"] == "search-region")
+        .unwrap();
+    assert_eq!(search["metrics"]["detection_rank"], 2.0);
+    assert_eq!(search["scoring"]["subtasks"].as_array().unwrap().len(), 2);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn malformed_scenarios_exit_2_with_file_line_and_column() {
+    let dir = out_dir("bad");
+    std::fs::create_dir_all(&dir).unwrap();
+    let fis = repo("fixtures/fis/case-study-1-5set.toml");
+    let cases = [
+        (
+            "planner = \"a-star\"",
+            "bad.toml:8:11:",
+            "unknown planner \"a-star\", expected one of: astar",
+        ),
+        (
+            "planner = \"astar\"\nweight = 1.0",
+            "bad.toml:9:1:",
+            "unknown field `weight`",
+        ),
+        (
+            "planner = \"astar\"\nparams = { heuristic = \"manhatan\" }",
+            "bad.toml:6:1:",
+            "heuristic",
+        ),
+    ];
+    for (autonomy, at, expect) in cases {
+        let text = format!(
+            "name = \"bad\"\n[map]\nsize = [10.0, 10.0]\n[vehicle]\nstart = [1.0, 1.0]\n[[autonomy]]\nname = \"A\"\n{autonomy}\n[[tasks]]\nname = \"go\"\nkind = \"transit\"\ngoal = [8.0, 8.0]\nscore = {{ fis = \"{}\", inputs = {{ distance = \"total_distance\", cpa = \"cpa\" }} }}\n",
+            fis.display()
+        );
+        let path = dir.join("bad.toml");
+        std::fs::write(&path, text).unwrap();
+        let o = perform(&[
+            "run",
+            path.to_str().unwrap(),
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(at), "{err}");
+        assert!(err.contains(expect), "{err}");
+    }
+    let o = perform(&["run", "no/such/scenario.toml"]);
+    assert_eq!(o.status.code(), Some(2));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_run_that_cannot_plan_exits_1_and_still_writes_the_report() {
+    let dir = out_dir("noplan");
+    std::fs::create_dir_all(&dir).unwrap();
+    // The goal is walled in.
+    let text = "name = \"walled\"\n[map]\nsize = [20.0, 10.0]\nresolution = 0.5\n[[map.obstacles]]\nkind = \"rectangle\"\nmin = [10.0, 0.0]\nmax = [11.0, 10.0]\n[vehicle]\nstart = [2.0, 5.0]\n[[autonomy]]\nname = \"A*\"\nplanner = \"astar\"\n[[tasks]]\nname = \"go\"\nkind = \"transit\"\ngoal = [18.0, 5.0]\nscore = { prior = 5.0 }\n";
+    let path = dir.join("walled.toml");
+    std::fs::write(&path, text).unwrap();
+    let o = perform(&[
+        "run",
+        path.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+        "--no-figures",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("1 of 1 runs failed") && err.contains("no path"),
+        "{err}"
+    );
+    let report: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
+    assert_eq!(report["runs"][0]["status"], "failed");
+    assert!(report["runs"][0]["mission"].is_null());
+    std::fs::remove_dir_all(&dir).ok();
+}
