@@ -44,7 +44,7 @@
 //! # CSV files
 //!
 //! - `runs/<instance>-<autonomy>.csv`: the trajectory, in vehicle-sim's `TrajectoryLog`
-//!   format (columns `t, x, y, heading_rad, heading_deg, speed, surge, sway, yaw_rate,
+//!   format (columns `t, x, y, heading_rad, heading_compass_deg, speed, surge, sway, yaw_rate,
 //!   battery, energy_wh, meas_x, meas_y, meas_heading_rad, meas_speed, meas_valid, cmd_port,
 //!   cmd_starboard, thrust_port, thrust_starboard, des_heading_rad, des_speed, events`; see
 //!   `vehicle_sim::log`). `perform-cli score` reads it back.

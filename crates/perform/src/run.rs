@@ -774,6 +774,10 @@ fn fly(
             }
         }
     }
+    let mission_completed = result.error.is_none()
+        && stop_reason.is_none()
+        && node == MissionNode::End
+        && visits <= max_visits;
     if let Some(s) = stop_reason {
         result.warnings.push(s);
     }
@@ -781,7 +785,7 @@ fn fly(
     let track = track_of(&carry.log);
     match track {
         Some(track) => {
-            if let Err(e) = task_metrics(scenario, inst, &track, &mut result) {
+            if let Err(e) = task_metrics(scenario, inst, &track, mission_completed, &mut result) {
                 result.error.get_or_insert(e.to_string());
             }
         }
@@ -1569,6 +1573,7 @@ fn task_metrics(
     scenario: &Scenario,
     inst: &Instance,
     track: &Track,
+    mission_completed: bool,
     result: &mut RunResult,
 ) -> Result<(), PerformError> {
     let mut truth: Vec<Obstacle> = scenario
@@ -1683,14 +1688,10 @@ fn task_metrics(
         let replans: usize = result.tasks.iter().map(|t| t.replans).sum();
         o.metrics
             .insert("replans".into(), MetricValue::Number(replans as Real));
-        let completed = result.tasks.iter().filter(|t| t.reached).all(|t| {
-            matches!(
-                t.end,
-                Some(SegmentEnd::TaskComplete) | Some(SegmentEnd::NotFlown)
-            )
-        });
+        // The objective is complete when the mission flow reached its end (a return on the
+        // battery warning counts; a task with no transition for what happened does not).
         o.metrics
-            .insert("completed".into(), MetricValue::Bool(completed));
+            .insert("completed".into(), MetricValue::Bool(mission_completed));
     }
     Ok(())
 }

@@ -4,6 +4,7 @@ mod alog;
 mod metrics;
 mod mission;
 mod param;
+mod run;
 mod scenario;
 mod score;
 
