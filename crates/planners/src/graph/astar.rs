@@ -696,6 +696,18 @@ fn run(
     }
 }
 
+/// Fixed-point cost of a one-cell move in direction `d` of [`DIRS`].
+const STEP: [u64; 8] = [
+    UNIT,
+    UNIT,
+    UNIT,
+    UNIT,
+    DIAGONAL_UNIT,
+    DIAGONAL_UNIT,
+    DIAGONAL_UNIT,
+    DIAGONAL_UNIT,
+];
+
 /// Starts a search: stamps the start node and queues it.
 #[inline]
 fn seed(ctx: &mut SearchContext, start: u32, generation: u32, h0: u64) {
@@ -775,10 +787,8 @@ fn unit_loop<H: Fn(u32, u32) -> u64, const COSTS: bool>(
                     length,
                     cost_factor(costs[n as usize], costs[m as usize], config.cost_scale),
                 )
-            } else if d < 4 {
-                UNIT
             } else {
-                DIAGONAL_UNIT
+                STEP[d]
             };
             let g = node.g.saturating_add(step);
             // One branch: unseen (an older stamp), or cheaper than the best known. A closed

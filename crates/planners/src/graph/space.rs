@@ -399,18 +399,26 @@ const H_BITS: u32 = 64 - COUNTER_BITS;
 /// Heuristic quantisation: `h >> H_SHIFT` is `h` in units of 2^-8 cell.
 const H_SHIFT: u32 = 12;
 
-/// A min-heap of packed `u128` keys `f (64 bits) | h (28 bits) | insertion counter (36
-/// bits)`, with an insertion log that maps each counter to its node. Keys are unique (the
-/// counter), small (16 bytes) and compared with one integer comparison.
+/// A min-priority queue of packed `u128` keys `f (64 bits) | h (28 bits) | insertion
+/// counter (36 bits)`, with an insertion log that maps each counter to its node. Keys are
+/// unique (the counter), small (16 bytes) and compared with one integer comparison.
+///
+/// The queue is a binary heap plus one "hot" key kept outside it. A push smaller than the
+/// hot key takes its place (the old one goes to the heap); a pop takes the hot key when it
+/// is smaller than the heap's top. On the plateaus of equal `f` that grid searches cross,
+/// the child just pushed is usually the next one popped, and then skips the heap entirely.
+/// The pop order is exactly that of a plain heap.
 #[derive(Debug, Default)]
 struct OpenList {
     heap: BinaryHeap<Reverse<u128>>,
+    hot: Option<u128>,
     log: Vec<u32>,
 }
 
 impl OpenList {
     fn clear(&mut self) {
         self.heap.clear();
+        self.hot = None;
         self.log.clear();
     }
 
@@ -421,20 +429,37 @@ impl OpenList {
         // h at 1/256-cell resolution; beyond 2^20 cells of remaining distance ties fall
         // through to insertion order, still deterministic.
         let h_key = (h >> H_SHIFT).min((1 << H_BITS) - 1) as u128;
+        let key = ((f as u128) << 64) | (h_key << COUNTER_BITS) | counter;
         self.log.push(node);
-        self.heap.push(Reverse(
-            ((f as u128) << 64) | (h_key << COUNTER_BITS) | counter,
-        ));
+        match self.hot {
+            Some(hot) if hot < key => self.heap.push(Reverse(key)),
+            Some(hot) => {
+                self.heap.push(Reverse(hot));
+                self.hot = Some(key);
+            }
+            None => self.hot = Some(key),
+        }
     }
 
     #[inline]
     fn peek(&self) -> Option<u128> {
-        self.heap.peek().map(|k| k.0)
+        let top = self.heap.peek().map(|k| k.0);
+        match (self.hot, top) {
+            (Some(h), Some(t)) => Some(h.min(t)),
+            (h, t) => h.or(t),
+        }
     }
 
     #[inline]
     fn pop(&mut self) -> Option<u128> {
-        self.heap.pop().map(|k| k.0)
+        match (self.hot, self.heap.peek()) {
+            (Some(h), Some(t)) if t.0 < h => self.heap.pop().map(|k| k.0),
+            (Some(h), _) => {
+                self.hot = None;
+                Some(h)
+            }
+            (None, _) => self.heap.pop().map(|k| k.0),
+        }
     }
 
     #[inline]
