@@ -100,7 +100,7 @@ fn astar_and_jps_reproduce_moving_ai_optima() {
 fn theta_stars_are_never_longer_than_moving_ai_optima() {
     for name in MAPS {
         let (grid, scenarios) = load(name, "movingai");
-        let sample = spread(&scenarios, if full() { usize::MAX } else { 40 });
+        let sample = spread(&scenarios, if full() { usize::MAX } else { 100 });
         let search = SearchGrid::new(&grid, false).unwrap();
         let mut ctx = SearchContext::new();
         for planner in [

@@ -250,3 +250,66 @@ proptest! {
         }
     }
 }
+
+/// Jump point search without corner cutting has its own forced-neighbour rules; check them
+/// beyond the proptest budget: 400 seeded random grids (12 x 12, 5-45 % blocked) with 15
+/// queries each, JPS against A* (and A* against brute force on a quarter of them).
+#[test]
+fn jps_matches_astar_on_thousands_of_seeded_queries() {
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state
+    };
+    let (w, h) = (12u32, 12u32);
+    let search_ctx = &mut SearchContext::new();
+    let (mut compared, mut reachable_pairs) = (0, 0);
+    for grid_index in 0..400 {
+        let density = 0.05 + 0.4 * (grid_index % 9) as f64 / 8.0;
+        let blocked: Vec<bool> = (0..w * h)
+            .map(|_| (next() % 10_000) as f64 / 10_000.0 < density)
+            .collect();
+        let grid = grid_from(w, h, &blocked);
+        let search = SearchGrid::new(&grid, false).unwrap();
+        for _ in 0..15 {
+            let cell =
+                |v: u64| Cell::new((v % w as u64) as i32, ((v / w as u64) % h as u64) as i32);
+            let (s, g) = (cell(next()), cell(next()));
+            if !grid.is_free(s) || !grid.is_free(g) {
+                continue;
+            }
+            let a = AStar::default().search(&search, search_ctx, s, g);
+            let j = Jps::default().search(&search, search_ctx, s, g);
+            compared += 1;
+            match (a, j) {
+                (Ok(a), Ok(j)) => {
+                    reachable_pairs += 1;
+                    assert!(
+                        (a.cost - j.cost).abs() < 1e-9,
+                        "grid {grid_index} {s:?} -> {g:?}: A* {} JPS {}\n{}",
+                        a.cost,
+                        j.cost,
+                        grid.to_ascii()
+                    );
+                    for w in j.cells.windows(2) {
+                        assert!(segment_free_exact(&grid, w[0], w[1]));
+                    }
+                    if grid_index % 4 == 0 {
+                        let r = shortest(&grid, s, g, &MOVES8, 0.0).unwrap();
+                        assert!((a.cost - r).abs() < 1e-6);
+                    }
+                }
+                (Err(PlanError::NoPath { .. }), Err(PlanError::NoPath { .. })) => {
+                    assert!(!reachable(&grid, s, g));
+                }
+                other => panic!("grid {grid_index} {s:?} -> {g:?}: {other:?}"),
+            }
+        }
+    }
+    assert!(
+        compared > 3000 && reachable_pairs > 1500,
+        "{compared} {reachable_pairs}"
+    );
+}
