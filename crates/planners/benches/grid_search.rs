@@ -5,7 +5,9 @@
 //! Before the criterion groups, a report prints per-query medians, expansions per second
 //! and speedups, and checks that every planner finds the benchmark optimum.
 //!
-//! `cargo bench -p planners --bench grid_search`; `PERFORM_BENCH_QUICK=1` for a short run.
+//! `cargo bench -p planners --bench grid_search`; `PERFORM_BENCH_QUICK=1` for a short run,
+//! `PERFORM_BENCH_NO_REPORT=1` to skip the report (then criterion's filter, e.g. `-- arena2`,
+//! selects groups).
 #![allow(clippy::print_stdout, clippy::print_stderr, missing_docs)]
 
 use criterion::{BenchmarkId, Criterion};
@@ -289,7 +291,9 @@ fn criterion_benches(c: &mut Criterion, benches: &[Bench]) {
 
 fn main() {
     let benches = load();
-    report(&benches);
+    if std::env::var_os("PERFORM_BENCH_NO_REPORT").is_none() {
+        report(&benches);
+    }
     let mut c = Criterion::default().configure_from_args();
     criterion_benches(&mut c, &benches);
     c.final_summary();
