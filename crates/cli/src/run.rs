@@ -14,7 +14,7 @@ pub struct RunArgs {
     /// The scenario file.
     pub scenario: PathBuf,
     /// Directory for report.json, trajectory CSVs and figures [default:
-    /// perform-out/<scenario name>].
+    /// out/<scenario name>].
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Print report.json to stdout instead of the tables.
@@ -40,9 +40,10 @@ pub fn run(args: RunArgs) -> Outcome {
         fast: args.fast,
     };
     let set = perform::run(&scenario, &options).map_err(bad_input)?;
-    let out = args.out.clone().unwrap_or_else(|| {
-        PathBuf::from("perform-out").join(perform::figures::slug(&scenario.name))
-    });
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(perform::figures::slug(&scenario.name)));
     let (report, files) =
         write_outputs(&scenario, &set, &out, !args.no_figures).map_err(evaluation)?;
     if args.json {

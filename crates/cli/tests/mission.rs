@@ -132,3 +132,31 @@ fn malformed_scenarios_exit_2_with_a_located_message() {
     assert_eq!(out.status.code(), Some(2));
     std::fs::remove_dir_all(&d).ok();
 }
+
+#[test]
+fn case_study_4_repeats_case_study_1s_transit_test() {
+    // Section 8.2.2: "Task 1 & 3 are the same type of task", already tested in Case Study I.
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures");
+    let out = bin()
+        .args(["mission", "diff", "--json"])
+        .arg(root.join("case-study-1.toml"))
+        .arg(root.join("case-study-4.toml"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["diff"]["shared_kinds"], serde_json::json!(["transit"]));
+    assert_eq!(v["diff"]["kinds_only_in_b"], serde_json::json!(["survey"]));
+    assert_eq!(
+        v["diff"]["redundant_in_b"],
+        serde_json::json!(["transit-1", "transit-2"])
+    );
+    assert_eq!(
+        v["redundant_in_b"],
+        serde_json::json!([["transit-1", "transit-2"]])
+    );
+}

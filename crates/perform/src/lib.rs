@@ -2,15 +2,24 @@
 //!
 //! This crate turns a test description into scores. Its principal types:
 //!
+//! - [`Scenario`] - a test described in TOML (schema in [`scenario`]): the world, the
+//!   vehicle, the autonomies under test, the mission's tasks with their geometry and scoring.
+//!   Every problem in the file is an error naming its line and column.
 //! - [`Mission`], [`Task`], [`Transition`] - the mission model of the dissertation's section
 //!   4.5.1: tasks ordered by a directed graph whose edges are events (eq 4.5), with the set
 //!   view of eq 4.4 and set operations to compare missions ([`mission::diff`]).
 //! - [`Param`] and [`ParamSampler`] - scenario parameters, each a value or a range, sampled
 //!   with a seed.
+//! - [`run()`] - for every instance and autonomy: plan (planners' registry), fly (vehicle-sim,
+//!   detecting unknown obstacles and replanning), follow the mission graph on run events,
+//!   extract metrics, score; returns a [`RunSet`]. [`report`] writes `report.json`, the CSVs
+//!   and the [`figures`].
 //! - [`Track`] - a trajectory from a simulation, a vehicle-sim CSV log or a MOOS-IvP `.alog`
-//!   ([`alog::Alog`]), from which [`metrics`] extracts the performance parameters.
+//!   ([`alog::Alog`]), from which [`metrics`] extracts the performance parameters;
+//!   [`score_track`] scores a logged run as a scenario task.
 //! - [`Score`] and [`ScoreNode`] - scores with their `[lower, upper]` interval, rolled up a tree
-//!   of weighted means (eqs 6.9-6.10, 8.9-8.12) by [`ScoreNode::roll_up`].
+//!   of weighted means (eqs 6.9-6.10, 8.9-8.12) by [`ScoreNode::roll_up`]; [`evaluate`] scores
+//!   items through their it2fuzzy systems.
 //!
 //! # Example
 //!
@@ -37,15 +46,45 @@
 //! # Ok::<(), perform::PerformError>(())
 //! ```
 //!
+//! A whole scenario, from TOML to scores:
+//!
+//! ```
+//! let text = r#"
+//! name = "doc"
+//! [map]
+//! size = [20.0, 10.0]
+//! resolution = 0.5
+//! [vehicle]
+//! start = [2.0, 5.0]
+//! [[autonomy]]
+//! name = "A*"
+//! planner = "astar"
+//! [[tasks]]
+//! name = "go"
+//! kind = "transit"
+//! goal = [18.0, 5.0]
+//! score = { binary = "completed" }
+//! "#;
+//! let scenario = perform::Scenario::from_toml_str(text, std::path::Path::new("doc.toml"))?;
+//! let set = perform::run(&scenario, &perform::RunOptions::default())?;
+//! let run = &set.runs[0];
+//! assert_eq!(run.mission.unwrap().crisp, 10.0); // it arrived
+//! # Ok::<(), perform::PerformError>(())
+//! ```
+//!
 //! # Features
 //!
 //! - Mission graphs with events as transitions, paths through them, redundancy detection.
 //! - Scenario parameters with ranges, reproducible from a seed.
+//! - Runs that plan with any registered planner, replan around detected obstacles, follow
+//!   battery-warning, fault and timeout transitions; bit-identical for a seed.
 //! - MOOS-IvP `.alog` reading that copes with real logs (out-of-order and doubled lines).
 //! - Metrics: total distance and its combined uncertainty, exact CPA against parry shapes,
 //!   path percent error, cross-track error, average speed, survey completion, battery
-//!   remaining, station keeping, docking time, detection rank/location/time.
+//!   remaining, station keeping, docking time, detection rank/location/time, given values
+//!   (numbers, outcomes, linguistic terms).
 //! - Weighted-mean roll-up carrying the uncertainty interval, with weight warnings as data.
+//! - `report.json`, trajectory and score CSVs, SVG figures.
 #![deny(missing_docs)]
 
 pub mod alog;

@@ -47,7 +47,7 @@
 //! time_limit = 600.0              # s; the run stops and the current task fails (default 3600)
 //!
 //! [fast]                          # what `--fast` (CI) changes
-//! dt = 0.2
+//! dt = 0.1
 //! log_interval = 0.5
 //! params = { PRM = { nodes = 300 } }   # per-autonomy planner parameter overrides
 //!
@@ -55,8 +55,12 @@
 //! name = "PFM/A*"                 # as shown in tables
 //! planner = "hybrid"              # a planner registry name
 //! params = { alpha = 100, beta = 10000, k_a = 300 }
+//! speed = 0.5                     # cruise speed this autonomy commands (default: the vehicle's)
 //! replan = true                   # replan around detected obstacles (default true)
-//! # or: waypoints = [[x, y], ...] - a scripted path instead of a planner (figure 7.10)
+//! given = { survey = { average_speed = 1.5 } }   # values given for this autonomy's runs,
+//!                                 # by task or objective name (override measured ones)
+//! # or, instead of planner/params, scripted paths per task (the "generic planner", figure
+//! # 7.10): paths = { transit = [[x, y], ...] }; tasks without one fly straight.
 //!
 //! [[groups]]                      # optional scoring groups (platforms, task groups)
 //! name = "asv"
@@ -87,7 +91,13 @@
 //! time_limit = 300.0              # s for this task
 //! given = { image_clarity = "clear", deployed = true }   # values from the test engineer
 //! score = { fis = "fis/case-study-1-5set.toml", inputs = { distance = "total_distance", cpa = "cpa" } }
-//! # score = { binary = "deployed" }          0 or 10
+//! #   fis: a FIS file (it2fuzzy schema) relative to this file, or an inline table
+//! #   ([tasks.score.fis]); inputs: every fuzzy input bound to a metric (see METRICS, or a
+//! #   given value's name); output = "score" picks an output (default: the first);
+//! #   rescale = { distance = [98.0, 196.0] } maps that metric range onto the input's domain
+//! #   (the re-scaled sets of Case Study IV). A linguistic term enters as the centre of its
+//! #   set's core.
+//! # score = { binary = "deployed" }          0 or 10 from a boolean metric
 //! # score = { prior = 8.5 }                  a score from earlier tests (lower/upper optional)
 //! [[tasks.subtasks]]              # or: score subtasks, rolled up into this task (eq 8.9)
 //! name = "detection-accuracy"
