@@ -7,7 +7,7 @@ JSON; then solves the same problems with OMPL 2.0.1 from PyPI: a 2-D real vector
 the grid's bounds, the validity checker a Python callback over the same occupancy data (a
 state is valid when the cell containing it is free), the discrete motion validator at a
 0.25 m step, RRT and RRT-Connect with the same range and goal bias, PRM with its default 10
-nearest neighbours. Both sides apply the same greedy shortcutting (from each kept point, as
+nearest neighbours (ours: `nearest_only`, the same k-nearest strategy). Both sides apply the same greedy shortcutting (from each kept point, as
 far along the path as the straight segment stays valid): ours with our exact checker, and
 OMPL's paths twice, with OMPL's own motion validator and with our very shortcut code and
 exact checker (the `--shortcut` mode of the example), so the lengths compare like for like.
@@ -47,6 +47,11 @@ def shortcut(points, visible):
         out.append(points[reach])
         anchor = reach
     return out
+
+
+def quartiles(values):
+    q = statistics.quantiles(values, n=4) if len(values) > 1 else [values[0]] * 3
+    return q[0], q[2]
 
 
 def length(points):
@@ -200,6 +205,8 @@ def main():
                 "map": case["name"], "planner": p,
                 "ours_ms": ours_ms, "ompl_ms": ompl_ms, "speedup": ompl_ms / ours_ms,
                 "ours_len": statistics.median(ours["shortcut"]),
+                "ours_iqr": quartiles(ours["shortcut"]),
+                "ompl_iqr": quartiles(exact[p]) if exact[p] else (float("nan"),) * 2,
                 "ompl_len": statistics.median(o["shortcut"]) if o["shortcut"] else float("nan"),
                 "ompl_exact_len": statistics.median(exact[p]) if exact[p] else float("nan"),
                 "ours_repeats": ours["reproducible"], "ompl_repeats": o["repeats"],
@@ -207,14 +214,17 @@ def main():
             })
     print()
     print(f"median of {args.seeds} seeds (time: best of {args.repeats}; length after the same greedy shortcutting)")
-    print("OMPL length: shortcut by OMPL's own 0.25 m motion validator / by our shortcut code and exact checker")
+    print("OMPL length: shortcut by OMPL's own 0.25 m motion validator / by our shortcut code and exact")
+    print("checker; in brackets the quartiles over the seeds (ours; OMPL with our shortcut)")
     print("| map | planner | ours ms | OMPL ms | speedup | ours length m | OMPL length m | repeats (ours / OMPL) |")
     print("|---|---|---:|---:|---:|---:|---:|---|")
     for r in rows:
         failed = f", OMPL failed {r['ompl_failed']}" if r["ompl_failed"] else ""
         print(
             f"| {r['map']} | {r['planner']} | {r['ours_ms']:.3f} | {r['ompl_ms']:.3f} | {r['speedup']:.1f}x "
-            f"| {r['ours_len']:.2f} | {r['ompl_len']:.2f} / {r['ompl_exact_len']:.2f} | {'yes' if r['ours_repeats'] else 'no'} / "
+            f"| {r['ours_len']:.1f} ({r['ours_iqr'][0]:.0f}-{r['ours_iqr'][1]:.0f}) "
+            f"| {r['ompl_len']:.1f} / {r['ompl_exact_len']:.1f} ({r['ompl_iqr'][0]:.0f}-{r['ompl_iqr'][1]:.0f}) "
+            f"| {'yes' if r['ours_repeats'] else 'no'} / "
             f"{'yes' if r['ompl_repeats'] else 'no'}{failed} |"
         )
 

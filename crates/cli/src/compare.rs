@@ -13,7 +13,8 @@
 //! goal_tolerance = 0.0            # optional, metres
 //! # Map TOML files (start and goal inside), relative to this file; or tables
 //! # { file = "x/map.yaml", start = [x, y], goal = [x, y], buffer = 2.0 } for ROS and
-//! # Moving AI maps (world metres).
+//! # Moving AI maps (world metres), optionally with their own planner parameters:
+//! # planners = { hybrid = { alpha = 100.0 } }.
 //! maps = ["maps/ch2-two-obstacles.toml"]
 //!
 //! [[planners]]                    # one table row per planner
@@ -107,6 +108,9 @@ struct RasterSpec {
     #[serde(default)]
     buffer: Real,
     name: Option<String>,
+    /// Planner parameters for this map, as a map TOML's `[planners.NAME]` tables.
+    #[serde(default)]
+    planners: BTreeMap<String, toml::Table>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -185,9 +189,17 @@ fn load_study(path: &Path) -> anyhow::Result<Study> {
 }
 
 fn load_map(base: &Path, spec: &MapSpec) -> anyhow::Result<StudyMap> {
-    let (file, start, goal, buffer, name) = match spec {
-        MapSpec::File(f) => (f.as_str(), None, None, 0.0, None),
-        MapSpec::Raster(r) => (r.file.as_str(), r.start, r.goal, r.buffer, r.name.clone()),
+    let empty = BTreeMap::new();
+    let (file, start, goal, buffer, name, own) = match spec {
+        MapSpec::File(f) => (f.as_str(), None, None, 0.0, None, &empty),
+        MapSpec::Raster(r) => (
+            r.file.as_str(),
+            r.start,
+            r.goal,
+            r.buffer,
+            r.name.clone(),
+            &r.planners,
+        ),
     };
     let path = base.join(file);
     let what = || format!("cannot load map {}", path.display());
@@ -195,7 +207,7 @@ fn load_map(base: &Path, spec: &MapSpec) -> anyhow::Result<StudyMap> {
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
-    let map = match ext.as_deref() {
+    let mut map = match ext.as_deref() {
         Some("toml") => Map::load(&path).with_context(what)?,
         Some("yaml" | "yml") => {
             Map::from_raster(grid::ros::load(&path).with_context(what)?, buffer, 0.0)
@@ -217,6 +229,16 @@ fn load_map(base: &Path, spec: &MapSpec) -> anyhow::Result<StudyMap> {
             .or(own)
             .ok_or_else(|| anyhow!("map {} has no {what}: add {what} = [x, y]", path.display()))
     };
+    if !own.is_empty() {
+        let mut planners = map.planners().clone();
+        for (planner, table) in own {
+            let entry = planners.entry(planner.clone()).or_default();
+            for (k, v) in table {
+                entry.insert(k.clone(), value_text(v));
+            }
+        }
+        map.set_planners(planners);
+    }
     let start = point(start, map.start(), "start")?;
     let goal = point(goal, map.goal(), "goal")?;
     let name = name
@@ -434,6 +456,7 @@ pub fn run(args: CompareArgs) -> Outcome {
         );
         println!("|---|---|---:|---|---|");
     }
+    let mut failures = Vec::new();
     for m in &maps {
         let mut firsts = Vec::new();
         for p in &study.planners {
@@ -477,6 +500,14 @@ pub fn run(args: CompareArgs) -> Outcome {
                 length,
                 time
             );
+            let mut reasons: Vec<&str> = runs.iter().filter_map(|r| r.error.as_deref()).collect();
+            reasons.sort_unstable();
+            reasons.dedup();
+            failures.extend(
+                reasons
+                    .into_iter()
+                    .map(|r| format!("{} / {label}: {r}", m.name)),
+            );
             if let Some(first) = runs.iter().find(|r| r.length.is_some()) {
                 firsts.push((label, first.waypoints.clone()));
             }
@@ -494,6 +525,14 @@ pub fn run(args: CompareArgs) -> Outcome {
                 .save(&file)
                 .with_context(|| format!("cannot write {}", file.display()))
                 .map_err(bad_input)?;
+        }
+    }
+
+    if !failures.is_empty() {
+        println!();
+        println!("failed runs:");
+        for f in &failures {
+            println!("- {f}");
         }
     }
 
@@ -666,8 +705,8 @@ fn line_chart(
     y_label: &str,
     series: &[(String, Vec<(Real, Real)>)],
 ) -> String {
-    let (w, h) = (640.0, 400.0);
-    let (left, right, top, bottom) = (70.0, 170.0, 40.0, 50.0);
+    let (w, h) = (760.0, 400.0);
+    let (left, right, top, bottom) = (70.0, 240.0, 40.0, 50.0);
     let finite: Vec<(Real, Real)> = series
         .iter()
         .flat_map(|(_, p)| p.iter().copied())

@@ -289,3 +289,30 @@ fn pfm_trapped_in_the_u_is_exit_code_1() {
     );
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
 }
+
+#[test]
+fn chapter_3_study_pfm_fails_and_the_hybrid_succeeds_on_every_map() {
+    let study = repo("fixtures/ch3-harbour/study.toml");
+    let o = cli("compare", &[s(&study)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    for map in [
+        "ch3 u-shape",
+        "ch3 narrow passage",
+        "ch3 convergence",
+        "ch3 harbour",
+    ] {
+        assert!(
+            out.contains(&format!("| {map} | PFM | 0/1 |")),
+            "{map}:\n{out}"
+        );
+        assert!(
+            out.contains(&format!("| {map} | PFM/A* | 1/1 |")),
+            "{map}:\n{out}"
+        );
+        assert!(
+            out.contains(&format!("- {map} / PFM: trapped in a local minimum")),
+            "{map}:\n{out}"
+        );
+    }
+}

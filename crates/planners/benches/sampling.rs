@@ -3,7 +3,8 @@
 //! the Moving AI arena2 map (grid checker, OMPL's default range: a fifth of the diagonal;
 //! PRM with 10 nearest neighbours), cycling through 20 seeds; and the hybrid PFM/A* field:
 //! full build (A* + every layer at every cell) against the incremental update for a newly
-//! detected 3 x 3 m obstacle.
+//! detected 3 x 3 m obstacle; and the nearest-neighbour structures considered (kiddo's
+//! mutable and immutable k-d trees against rstar's R*-tree, 40 000 points).
 //!
 //! `cargo bench -p planners --bench sampling`; `PERFORM_BENCH_QUICK=1` for a short run.
 //! The side-by-side run against OMPL is `bench/ompl_compare.sh`.
@@ -136,6 +137,7 @@ fn planners_for(case: &Case, seed: u64) -> [(&'static str, Box<dyn Planner>); 3]
                     nodes: 1_000_000,
                     connection_distance: case.prm_distance,
                     max_neighbors: case.prm_neighbors,
+                    nearest_only: true,
                     stop_at_first_solution: true,
                     ..PrmParams::default()
                 })
@@ -268,8 +270,72 @@ fn hybrid(c: &mut Criterion) {
     group.finish();
 }
 
+/// Why kiddo: exact nearest-neighbour queries on 40 000 uniform points (an RRT tree's size
+/// on arena2), kiddo's mutable tree (what the planners use: incremental inserts), its
+/// immutable tree, and rstar's R*-tree (rebalancing inserts) built by insertion.
+fn nearest(c: &mut Criterion) {
+    use kiddo::{ImmutableKdTree, MutableKdTree, SquaredEuclidean};
+    use rand::{RngExt, SeedableRng};
+    let mut group = c.benchmark_group("nearest_40k");
+    if quick() {
+        group
+            .sample_size(10)
+            .measurement_time(Duration::from_millis(500))
+            .warm_up_time(Duration::from_millis(200));
+    }
+    let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(7);
+    let pts: Vec<[f64; 2]> = (0..40_000)
+        .map(|_| [rng.random::<f64>() * 281.0, rng.random::<f64>() * 209.0])
+        .collect();
+    let queries: Vec<[f64; 2]> = (0..1024)
+        .map(|_| [rng.random::<f64>() * 281.0, rng.random::<f64>() * 209.0])
+        .collect();
+    let mut mutable: MutableKdTree<f64, 2> = MutableKdTree::default();
+    for (i, p) in pts.iter().enumerate() {
+        mutable.add(p, i as u32).unwrap();
+    }
+    let immutable: ImmutableKdTree<f64, 2> = ImmutableKdTree::new_from_slice(&pts).unwrap();
+    let mut rtree = rstar::RTree::new();
+    for p in &pts {
+        rtree.insert(*p);
+    }
+    let mut k = 0usize;
+    group.bench_function("kiddo_mutable", |b| {
+        b.iter(|| {
+            k = (k + 1) % queries.len();
+            black_box(
+                mutable
+                    .query(&queries[k])
+                    .nearest_one::<SquaredEuclidean<f64>>()
+                    .execute()
+                    .item,
+            )
+        })
+    });
+    group.bench_function("kiddo_immutable", |b| {
+        b.iter(|| {
+            k = (k + 1) % queries.len();
+            black_box(
+                immutable
+                    .query(&queries[k])
+                    .nearest_one::<SquaredEuclidean<f64>>()
+                    .execute()
+                    .item,
+            )
+        })
+    });
+    group.bench_function("rstar", |b| {
+        b.iter(|| {
+            k = (k + 1) % queries.len();
+            black_box(rtree.nearest_neighbor(queries[k]).map(|p| p[0]))
+        })
+    });
+    group.finish();
+}
+
 fn main() {
     let mut c = Criterion::default().configure_from_args();
+    nearest(&mut c);
     first_solution(&mut c);
     hybrid(&mut c);
     c.final_summary();

@@ -102,13 +102,14 @@ fn planner(name: &str, seed: u64, range: Real) -> Box<dyn Planner> {
             })
             .unwrap(),
         ),
-        // OMPL's PRM: the 10 nearest neighbours, no distance limit, stop at the first solution.
+        // OMPL's PRM: try the 10 nearest neighbours, no distance limit, stop at the first solution.
         _ => Box::new(
             Prm::new(PrmParams {
                 seed,
                 nodes: 1_000_000,
                 connection_distance: 1e9,
                 max_neighbors: 10,
+                nearest_only: true,
                 stop_at_first_solution: true,
                 ..PrmParams::default()
             })

@@ -358,6 +358,22 @@ fn algorithm_3_builds_a_forest() {
     .unwrap();
     assert!(capped.edge_count() <= 3 * 400);
     assert!(capped.edge_count() < full.edge_count());
+    // OMPL's k-nearest strategy: only the k nearest are tried, so never more edge checks
+    // than k per node, and never more edges than the try-until-k rule makes.
+    let nearest = Roadmap::build(
+        &checker,
+        &PrmParams {
+            max_neighbors: 3,
+            nearest_only: true,
+            seed: 3,
+            nodes: 400,
+            ..PrmParams::default()
+        },
+    )
+    .unwrap();
+    assert!(nearest.stats().edge_checks <= 3 * 400);
+    assert!(nearest.edge_count() <= capped.edge_count());
+    assert_eq!(nearest.nodes(), capped.nodes());
 }
 
 #[test]

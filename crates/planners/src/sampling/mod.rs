@@ -8,10 +8,13 @@
 //! paths are collision-free by the checker's exact test, start at the start and end at the
 //! goal (or, for [`Rrt`] and [`RrtStar`] with a positive goal tolerance, within it).
 //!
-//! Randomness comes from a [`ChaCha8Rng`](rand::rngs::ChaCha8Rng) seeded from each
+//! Randomness comes from a [`rand::rngs::ChaCha8Rng`] seeded from each
 //! planner's `seed` parameter, and nothing iterates a hash map, so the same problem and
 //! parameters give a bit-identical plan on every platform. Nearest-neighbour and radius
-//! queries use a kiddo k-d tree (never a linear scan).
+//! queries use a kiddo k-d tree (never a linear scan). Kiddo over rstar: the trees here
+//! grow one i.i.d. sample at a time, which keeps kiddo's unbalanced mutable tree balanced
+//! in expectation, so rstar's rebalancing inserts buy nothing, and its nearest queries
+//! measured 3-8x slower on 40 000 points (`benches/sampling.rs`, group `nearest_40k`).
 //!
 //! ```
 //! use grid::{CollisionChecker, Obstacle, OccupancyGrid, CellState, GridGeometry, Point, ShapeChecker};

@@ -29,6 +29,11 @@ pub struct PrmParams {
     /// nodes sampled before it (nearest first), and the start and goal at most this many
     /// links into the roadmap. 0 (the default) means no limit (Table 7.2 uses 3).
     pub max_neighbors: u64,
+    /// Try only the `max_neighbors` nearest candidates, keeping those with a free edge
+    /// (OMPL's k-nearest connection strategy), instead of trying nearest-first until
+    /// `max_neighbors` edges are made. Fewer edge checks, sparser roadmap. Default false;
+    /// no effect without a neighbour limit.
+    pub nearest_only: bool,
     /// Skip candidate neighbours already in the new node's connected component, as in the
     /// dissertation's Algorithm 3: fewer edge checks, a forest instead of a graph, longer
     /// paths. Default false (connect to every free neighbour, like MATLAB's
@@ -50,6 +55,7 @@ impl Default for PrmParams {
             nodes: 300,
             connection_distance: 10.0,
             max_neighbors: 0,
+            nearest_only: false,
             skip_connected: false,
             stop_at_first_solution: false,
             seed: 0,
@@ -172,6 +178,7 @@ impl Components {
 struct Connect {
     radius: Real,
     max_neighbors: usize,
+    nearest_only: bool,
     skip_connected: bool,
 }
 
@@ -232,6 +239,7 @@ impl Roadmap {
         let mut roadmap = Self::empty(Connect {
             radius: params.connection_distance,
             max_neighbors: neighbor_limit(params.max_neighbors),
+            nearest_only: params.nearest_only,
             skip_connected: params.skip_connected,
         });
         let sampler = BoxSampler::new(checker.bounds());
@@ -264,6 +272,7 @@ impl Roadmap {
         let mut roadmap = Self::empty(Connect {
             radius: 0.0,
             max_neighbors: usize::MAX,
+            nearest_only: false,
             skip_connected: false,
         });
         let mut samples = Vec::with_capacity(params.nodes as usize);
@@ -330,6 +339,13 @@ impl Roadmap {
         mut try_edge: impl FnMut(u32) -> bool,
     ) {
         let limit = self.connect.max_neighbors;
+        if self.connect.nearest_only && limit != usize::MAX {
+            self.candidates(p, limit, near);
+            for &(j, _) in near.iter() {
+                try_edge(j);
+            }
+            return;
+        }
         let mut want = limit.saturating_mul(2).max(8);
         let mut tried = 0usize;
         let mut made = 0usize;
@@ -670,6 +686,7 @@ impl Prm {
         let mut roadmap = Roadmap::empty(Connect {
             radius: p.connection_distance,
             max_neighbors: neighbor_limit(p.max_neighbors),
+            nearest_only: p.nearest_only,
             skip_connected: p.skip_connected,
         });
         let sampler = BoxSampler::new(checker.bounds());
