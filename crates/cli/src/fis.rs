@@ -40,7 +40,7 @@ pub enum FisCommand {
         /// Values for the inputs not swept, `name=value` (default: domain midpoints).
         #[arg(long = "input", value_name = "NAME=VALUE")]
         inputs: Vec<String>,
-        /// Where to write the CSV (columns: x, [y,] lower, upper, crisp).
+        /// Where to write the CSV (columns: x, then y for a 2-D sweep, then lower, upper, crisp).
         #[arg(long)]
         out: PathBuf,
     },

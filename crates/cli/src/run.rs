@@ -14,7 +14,7 @@ pub struct RunArgs {
     /// The scenario file.
     pub scenario: PathBuf,
     /// Directory for report.json, trajectory CSVs and figures [default:
-    /// out/<scenario name>].
+    /// out/SCENARIO_NAME].
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Print report.json to stdout instead of the tables.
@@ -23,7 +23,7 @@ pub struct RunArgs {
     /// Seed, replacing the scenario's.
     #[arg(long)]
     pub seed: Option<u64>,
-    /// Fast mode: the scenario's [fast] settings (coarser time step, smaller planner
+    /// Fast mode: the settings of the scenario's fast table (coarser time step, smaller planner
     /// budgets), as CI uses.
     #[arg(long)]
     pub fast: bool,
