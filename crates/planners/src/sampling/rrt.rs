@@ -2,7 +2,7 @@
 
 use super::index::PointIndex;
 use super::{
-    BoxSampler, MAX_NODES, check_count, check_endpoints, check_positive, check_probability,
+    BoxSampler, MAX_NODES, Reach, check_count, check_endpoints, check_positive, check_probability,
     checker_of, rng_from_seed, steer, trace_to_root,
 };
 use crate::{Plan, PlanError, PlanStats, Planner, Problem};
@@ -103,6 +103,10 @@ impl Planner for Rrt {
         let mut parent = vec![0u32];
         let mut index = PointIndex::new();
         index.add(start, 0);
+        let mut reach = Reach::new(checker.bounds(), step);
+        if let Some(r) = reach.as_mut() {
+            r.mark(start);
+        }
         let mut explored = p.record_explored.then(Vec::new);
         let mut stats = PlanStats::default();
 
@@ -147,6 +151,11 @@ impl Planner for Rrt {
             } else {
                 sampler.sample(&mut rng)
             };
+            // A blocked sample within one step of the tree would end the step on itself.
+            if reach.as_ref().is_some_and(|r| r.within_step(target)) && !checker.point_free(target)
+            {
+                continue;
+            }
             let (near, d2) = index
                 .nearest(target)
                 .expect("cannot fail: the tree holds the start");
@@ -162,6 +171,9 @@ impl Planner for Rrt {
             nodes.push(q_new);
             parent.push(near);
             index.add(q_new, id);
+            if let Some(r) = reach.as_mut() {
+                r.mark(q_new);
+            }
             if let Some(e) = explored.as_mut() {
                 e.push([q_near, q_new]);
             }

@@ -2,8 +2,8 @@
 
 use super::index::PointIndex;
 use super::{
-    BoxSampler, MAX_NODES, check_count, check_endpoints, check_positive, checker_of, rng_from_seed,
-    steer, trace_to_root,
+    BoxSampler, MAX_NODES, Reach, check_count, check_endpoints, check_positive, checker_of,
+    rng_from_seed, steer, trace_to_root,
 };
 use crate::{Plan, PlanError, PlanStats, Planner, Problem};
 use grid::{CollisionChecker, Point, Real};
@@ -80,17 +80,19 @@ struct Tree {
     nodes: Vec<Point>,
     parent: Vec<u32>,
     index: PointIndex,
+    reach: Option<Reach>,
 }
 
 impl Tree {
-    fn new(root: Point) -> Self {
-        let mut index = PointIndex::new();
-        index.add(root, 0);
-        Self {
-            nodes: vec![root],
-            parent: vec![0],
-            index,
-        }
+    fn new(root: Point, reach: Option<Reach>) -> Self {
+        let mut tree = Self {
+            nodes: Vec::new(),
+            parent: Vec::new(),
+            index: PointIndex::new(),
+            reach,
+        };
+        tree.push(root, 0);
+        tree
     }
 
     fn push(&mut self, p: Point, parent: u32) -> u32 {
@@ -98,7 +100,16 @@ impl Tree {
         self.nodes.push(p);
         self.parent.push(parent);
         self.index.add(p, id);
+        if let Some(reach) = self.reach.as_mut() {
+            reach.mark(p);
+        }
         id
+    }
+
+    /// Whether extending towards `target` is certainly trapped: `target` is blocked and
+    /// the nearest node within one step, so the step would end at `target` (see [`Reach`]).
+    fn surely_trapped(&self, target: Point, checker: &dyn CollisionChecker) -> bool {
+        self.reach.as_ref().is_some_and(|r| r.within_step(target)) && !checker.point_free(target)
     }
 }
 
@@ -120,6 +131,19 @@ fn extend(
         .index
         .nearest(target)
         .expect("cannot fail: every tree holds its root");
+    extend_from(tree, near, d2, target, step, checker, explored)
+}
+
+/// One step of `tree` from its node `near`, at squared distance `d2` from `target`.
+fn extend_from(
+    tree: &mut Tree,
+    near: u32,
+    d2: Real,
+    target: Point,
+    step: Real,
+    checker: &dyn CollisionChecker,
+    explored: &mut Option<Vec<[Point; 2]>>,
+) -> Extend {
     if d2 == 0.0 {
         return Extend::Reached(near);
     }
@@ -140,6 +164,31 @@ fn extend(
     }
 }
 
+/// Extends `tree` towards `target` until it reaches it (`Some(node)`) or is blocked.
+///
+/// Only the first step asks the k-d tree: each later step starts from the node just added,
+/// which is the tree's nearest node to `target` without a query. It lies `step` closer to
+/// `target` than the previous nearest node, which was no farther than any other node.
+fn connect(
+    tree: &mut Tree,
+    target: Point,
+    step: Real,
+    checker: &dyn CollisionChecker,
+    explored: &mut Option<Vec<[Point; 2]>>,
+) -> Option<u32> {
+    let mut state = extend(tree, target, step, checker, explored);
+    loop {
+        match state {
+            Extend::Trapped => return None,
+            Extend::Reached(id) => return Some(id),
+            Extend::Advanced(id) => {
+                let d2 = (target - tree.nodes[id as usize]).norm_squared();
+                state = extend_from(tree, id, d2, target, step, checker, explored);
+            }
+        }
+    }
+}
+
 impl Planner for RrtConnect {
     fn name(&self) -> &str {
         "rrt-connect"
@@ -155,7 +204,11 @@ impl Planner for RrtConnect {
         let mut rng = rng_from_seed(p.seed);
         let mut explored = p.record_explored.then(Vec::new);
         let mut stats = PlanStats::default();
-        let mut trees = [Tree::new(problem.start), Tree::new(problem.goal)];
+        let reach = Reach::new(checker.bounds(), step);
+        let mut trees = [
+            Tree::new(problem.start, reach.clone()),
+            Tree::new(problem.goal, reach),
+        ];
         // `a` is the tree extended towards the sample this iteration; 0 = start tree.
         let mut a = 0usize;
         let mut joint = None;
@@ -181,6 +234,10 @@ impl Planner for RrtConnect {
                 let [x, y] = &mut trees;
                 (y, x)
             };
+            if ta.surely_trapped(target, checker) {
+                a = 1 - a;
+                continue;
+            }
             let new = match extend(ta, target, step, checker, &mut explored) {
                 Extend::Trapped => {
                     a = 1 - a;
@@ -190,15 +247,8 @@ impl Planner for RrtConnect {
             };
             let q_new = ta.nodes[new as usize];
             // Connect: extend the other tree towards q_new until reached or trapped.
-            loop {
-                match extend(tb, q_new, step, checker, &mut explored) {
-                    Extend::Trapped => break,
-                    Extend::Advanced(_) => {}
-                    Extend::Reached(id) => {
-                        joint = Some(if a == 0 { (new, id) } else { (id, new) });
-                        break;
-                    }
-                }
+            if let Some(id) = connect(tb, q_new, step, checker, &mut explored) {
+                joint = Some(if a == 0 { (new, id) } else { (id, new) });
             }
             a = 1 - a;
         }
