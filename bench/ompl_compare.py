@@ -7,12 +7,23 @@ JSON; then solves the same problems with OMPL 2.0.1 from PyPI: a 2-D real vector
 the grid's bounds, the validity checker a Python callback over the same occupancy data (a
 state is valid when the cell containing it is free), the discrete motion validator at a
 0.25 m step, RRT and RRT-Connect with the same range and goal bias, PRM with its default 10
-nearest neighbours (ours: `nearest_only`, the same k-nearest strategy). Both sides apply the same greedy shortcutting (from each kept point, as
-far along the path as the straight segment stays valid): ours with our exact checker, and
-OMPL's paths twice, with OMPL's own motion validator and with our very shortcut code and
-exact checker (the `--shortcut` mode of the example), so the lengths compare like for like.
+nearest neighbours (ours: `nearest_only`, the same k-nearest strategy). Both sides apply
+the same greedy shortcutting (from each kept point, as far along the path as the straight
+segment stays valid) and nothing else - no reduceVertices, collapseCloseVertices or B-spline
+smoothing (OMPL's PathSimplifier is not called): ours with our exact checker, and OMPL's
+paths twice, with OMPL's own motion validator and with our very shortcut code and exact
+checker (the `--shortcut` mode of the example), so the lengths compare like for like.
 Reported: the median over the seeds of the best of three timings, and the median path
 length after shortcutting.
+
+PRM roadmap size. OMPL's PRM grows its roadmap in the calling thread while a second thread
+checks for a solution and sleeps 1 ms between checks, so its "first" solution comes from a
+roadmap well past the first connection of start and goal (tens of nodes on the small maps,
+where the first connection needs about 5-30); the shortest roadmap path shortens as the
+roadmap grows, so comparing lengths at the first connection would compare roadmaps of
+different sizes. Ours therefore stops at the first solution from a roadmap of at least 100
+nodes (`PrmParams::min_nodes`, deterministic; on arena2 the first connection needs far more
+anyway). The table shows both sides' median roadmap sizes, so the comparison is visible.
 
 OMPL seeds its global generator once per process, so every (map, seed) runs in its own
 process (three times, for the best-of-three timing and to see whether it repeats); each
@@ -121,7 +132,10 @@ def worker(json_path, case_index, seed):
         points = [(s[0], s[1]) for s in states]
         index = {p: s for p, s in zip(points, states)}
         short = shortcut(points, lambda a, b: si.checkMotion(index[a], index[b]))
+        data = ob.PlannerData(si)
+        planner.getPlannerData(data)
         result[name] = {
+            "nodes": data.numVertices(),
             "ms": ms,
             "solved": True,
             "status": str(status),
@@ -141,6 +155,13 @@ def run_ours(json_path, seeds):
     ]
     print("ours:", " ".join(cmd), file=sys.stderr)
     subprocess.run(cmd, cwd=ROOT, check=True)
+
+
+def nodes(row):
+    if row["ours_nodes"] is None:
+        return "-"
+    ompl = f"{row['ompl_nodes']:.0f}" if row["ompl_nodes"] is not None else "-"
+    return f"{row['ours_nodes']:.0f} / {ompl}"
 
 
 def main():
@@ -165,7 +186,7 @@ def main():
     for ci, case in enumerate(cases):
         if wanted and case["name"] not in wanted:
             continue
-        ompl = {p: {"ms": [], "shortcut": [], "paths": [], "repeats": True, "failed": 0} for p in PLANNERS}
+        ompl = {p: {"ms": [], "shortcut": [], "paths": [], "nodes": [], "repeats": True, "failed": 0} for p in PLANNERS}
         for seed in range(args.seeds):
             runs = []
             for _ in range(args.repeats):
@@ -182,6 +203,7 @@ def main():
                 ompl[p]["ms"].append(min(r["ms"] for r in rs))
                 ompl[p]["shortcut"].append(rs[0]["shortcut"])
                 ompl[p]["paths"].append(rs[0]["path"])
+                ompl[p]["nodes"].append(rs[0]["nodes"])
                 ompl[p]["repeats"] &= all(r["path"] == rs[0]["path"] for r in rs)
             print(f"  {case['name']} seed {seed} done", file=sys.stderr)
         # OMPL's paths shortcut by our code with our exact checker: the same shortcutting.
@@ -211,19 +233,23 @@ def main():
                 "ompl_exact_len": statistics.median(exact[p]) if exact[p] else float("nan"),
                 "ours_repeats": ours["reproducible"], "ompl_repeats": o["repeats"],
                 "ompl_failed": o["failed"],
+                "ours_nodes": statistics.median(ours["nodes"]) if p == "prm" else None,
+                "ompl_nodes": statistics.median(o["nodes"]) if p == "prm" and o["nodes"] else None,
             })
     print()
     print(f"median of {args.seeds} seeds (time: best of {args.repeats}; length after the same greedy shortcutting)")
     print("OMPL length: shortcut by OMPL's own 0.25 m motion validator / by our shortcut code and exact")
     print("checker; in brackets the quartiles over the seeds (ours; OMPL with our shortcut)")
-    print("| map | planner | ours ms | OMPL ms | speedup | ours length m | OMPL length m | repeats (ours / OMPL) |")
-    print("|---|---|---:|---:|---:|---:|---:|---|")
+    print("PRM nodes: median roadmap size at the returned solution, start and goal included")
+    print("| map | planner | ours ms | OMPL ms | speedup | ours length m | OMPL length m | PRM nodes (ours / OMPL) | repeats (ours / OMPL) |")
+    print("|---|---|---:|---:|---:|---:|---:|---:|---|")
     for r in rows:
         failed = f", OMPL failed {r['ompl_failed']}" if r["ompl_failed"] else ""
         print(
             f"| {r['map']} | {r['planner']} | {r['ours_ms']:.3f} | {r['ompl_ms']:.3f} | {r['speedup']:.1f}x "
             f"| {r['ours_len']:.1f} ({r['ours_iqr'][0]:.0f}-{r['ours_iqr'][1]:.0f}) "
             f"| {r['ompl_len']:.1f} / {r['ompl_exact_len']:.1f} ({r['ompl_iqr'][0]:.0f}-{r['ompl_iqr'][1]:.0f}) "
+            f"| {nodes(r)} "
             f"| {'yes' if r['ours_repeats'] else 'no'} / "
             f"{'yes' if r['ompl_repeats'] else 'no'}{failed} |"
         )

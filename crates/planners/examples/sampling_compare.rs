@@ -102,7 +102,10 @@ fn planner(name: &str, seed: u64, range: Real) -> Box<dyn Planner> {
             })
             .unwrap(),
         ),
-        // OMPL's PRM: try the 10 nearest neighbours, no distance limit, stop at the first solution.
+        // OMPL's PRM: try the 10 nearest neighbours, no distance limit, stop at the first
+        // solution - but from a roadmap of at least PRM_MIN_NODES nodes, as OMPL's first
+        // solutions come from roadmaps well past the first connection (its solution check
+        // polls every millisecond while the roadmap grows; see bench/ompl_compare.py).
         _ => Box::new(
             Prm::new(PrmParams {
                 seed,
@@ -111,12 +114,16 @@ fn planner(name: &str, seed: u64, range: Real) -> Box<dyn Planner> {
                 max_neighbors: 10,
                 nearest_only: true,
                 stop_at_first_solution: true,
+                min_nodes: PRM_MIN_NODES,
                 ..PrmParams::default()
             })
             .unwrap(),
         ),
     }
 }
+
+/// The least PRM roadmap size before a solution is returned (`PrmParams::min_nodes`).
+const PRM_MIN_NODES: u64 = 100;
 
 fn median(mut v: Vec<Real>) -> Real {
     v.sort_by(Real::total_cmp);
@@ -209,6 +216,7 @@ fn main() {
         .unwrap();
         for (pi, name) in ["rrt", "rrt-connect", "prm"].iter().enumerate() {
             let (mut times, mut lengths, mut shortcut) = (Vec::new(), Vec::new(), Vec::new());
+            let mut nodes = Vec::new();
             let mut reproducible = true;
             for seed in 0..seeds {
                 let p = planner(name, seed, range);
@@ -221,6 +229,10 @@ fn main() {
                     best = best.min(t.elapsed().as_secs_f64() * 1e3);
                     if let Some(prev) = &plan {
                         reproducible &= *prev == result.waypoints;
+                    }
+                    if plan.is_none() {
+                        // Roadmap nodes for PRM (tree nodes less the roots for the RRTs).
+                        nodes.push(result.stats.expansions as Real);
                     }
                     plan = Some(result.waypoints);
                 }
@@ -251,8 +263,8 @@ fn main() {
             };
             write!(
                 json,
-                "{}\"{}\": {{\"ms\": [{}], \"length\": [{}], \"shortcut\": [{}], \"reproducible\": {}}}",
-                if pi > 0 { ", " } else { "" }, name, list(&times), list(&lengths), list(&shortcut), reproducible
+                "{}\"{}\": {{\"ms\": [{}], \"length\": [{}], \"shortcut\": [{}], \"nodes\": [{}], \"reproducible\": {}}}",
+                if pi > 0 { ", " } else { "" }, name, list(&times), list(&lengths), list(&shortcut), list(&nodes), reproducible
             )
             .unwrap();
         }

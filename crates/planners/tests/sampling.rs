@@ -276,6 +276,45 @@ fn typed_errors_for_blocked_ends_bad_parameters_and_budgets() {
     ));
 }
 
+/// Issue 4: the first-solution PRM with `min_nodes` keeps sampling to that size, and its
+/// roadmap then contains the first connected roadmap (the same samples, each joined to the
+/// nearest earlier nodes), so its shortest path is never longer.
+#[test]
+fn prm_min_nodes_grows_the_roadmap_and_never_lengthens_the_path() {
+    let grid = asv_grid();
+    let problem = Problem::new(&grid, Point::new(0.0, 0.0), Point::new(49.0, 99.0));
+    let first = |seed, min_nodes| {
+        Prm::new(PrmParams {
+            seed,
+            nodes: 100_000,
+            connection_distance: 1e9,
+            max_neighbors: 10,
+            nearest_only: true,
+            stop_at_first_solution: true,
+            min_nodes,
+            ..PrmParams::default()
+        })
+        .unwrap()
+        .plan(&problem)
+        .unwrap()
+    };
+    let mut strictly_shorter = 0;
+    for seed in 0..10 {
+        let plain = first(seed, 0);
+        let dense = first(seed, 150);
+        check_plan(&dense, &problem, &grid, "prm min_nodes");
+        assert!(
+            plain.stats.expansions < 150,
+            "first connection needs few nodes here"
+        );
+        assert_eq!(dense.stats.expansions, 150);
+        assert!(dense.length <= plain.length + 1e-9, "seed {seed}");
+        strictly_shorter += usize::from(dense.length < plain.length - 1e-9);
+        assert_eq!(first(seed, 150).waypoints, dense.waypoints);
+    }
+    assert!(strictly_shorter >= 5, "{strictly_shorter} of 10 shorter");
+}
+
 #[test]
 fn roadmap_answers_many_queries_without_changing() {
     let map = &ch2_maps()[0];

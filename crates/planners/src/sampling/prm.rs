@@ -43,6 +43,15 @@ pub struct PrmParams {
     /// connected (time to first solution, as OMPL's PRM); `nodes` is then the budget.
     /// Default false: build all `nodes`, then query.
     pub stop_at_first_solution: bool,
+    /// With `stop_at_first_solution`: the least number of roadmap nodes (start and goal
+    /// included) before a solution is returned; when the start and goal connect earlier,
+    /// sampling goes on to this size (within the `nodes` budget) and the shortest path in
+    /// the denser roadmap is returned. Shorter paths for a little more time on small maps;
+    /// no effect where the first connection needs more nodes anyway. OMPL's PRM behaves
+    /// alike by design: it grows its roadmap while a second thread polls for a solution
+    /// every millisecond, so its first solution comes from a roadmap several times the
+    /// size of the first connected one. Default 0 (stop at the first connection).
+    pub min_nodes: u64,
     /// Random seed. Default 0.
     pub seed: u64,
     /// Record the roadmap's edges in [`Plan::explored`] for drawing. Default false.
@@ -58,6 +67,7 @@ impl Default for PrmParams {
             nearest_only: false,
             skip_connected: false,
             stop_at_first_solution: false,
+            min_nodes: 0,
             seed: 0,
             record_explored: false,
         }
@@ -702,6 +712,11 @@ impl Prm {
                     unit: "roadmap nodes",
                 });
             }
+            let q = roadmap.sample_free(checker, &sampler, &mut rng, p.nodes)?;
+            roadmap.insert(checker, q, &mut scratch);
+            added += 1;
+        }
+        while (roadmap.nodes.len() as u64) < p.min_nodes && added < p.nodes {
             let q = roadmap.sample_free(checker, &sampler, &mut rng, p.nodes)?;
             roadmap.insert(checker, q, &mut scratch);
             added += 1;
