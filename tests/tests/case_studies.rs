@@ -2,7 +2,7 @@
 //! through perform's scoring, and the fixtures' scoring trees through the roll-up.
 
 use perform::evaluate::{Entry, ItemScore, Metrics, roll_up_entries, score_item};
-use perform::{MetricValue, Scenario, Score, WeightPolicy};
+use perform::{MetricValue, RunOptions, Scenario, Score, WeightPolicy};
 use std::path::PathBuf;
 
 fn fixture(rel: &str) -> PathBuf {
@@ -205,4 +205,87 @@ fn case_study_5_urc_system_rewards_using_the_battery_but_not_below_ten_percent()
     assert!(score(20.0, 100.0) > score(5.0, 100.0) + 1.0);
     assert!(score(20.0, 100.0) > score(90.0, 30.0) + 2.0);
     assert!(score(20.0, 100.0) > score(20.0, 50.0));
+}
+
+/// (total distance, CPA, 5-set score) per autonomy of one simulated Case Study I run (fast
+/// mode, as CI runs it), in the fixture's order: PFM/A*, PRM, generic.
+fn simulated_case_study_1(s: &Scenario, seed: u64) -> Vec<(f64, f64, f64)> {
+    let set = perform::run(
+        s,
+        &RunOptions {
+            seed: Some(seed),
+            fast: true,
+        },
+    )
+    .unwrap();
+    set.runs
+        .iter()
+        .map(|r| {
+            assert!(r.error.is_none(), "{}: {:?}", r.autonomy, r.error);
+            let t = &r.tasks[0];
+            let num = |k: &str| match t.metrics.get(k) {
+                Some(MetricValue::Number(v)) => *v,
+                other => panic!("{}: {k} = {other:?}", r.autonomy),
+            };
+            let score = t.score.as_ref().expect("the transit is scored").score;
+            (num("total_distance"), num("cpa"), score.crisp)
+        })
+        .collect()
+}
+
+/// Regression test for issue 6: the simulated Case Study I scored PRM above PFM/A* (7.28 >
+/// 7.12: the hybrid's repulsion started at the buffered obstacle's edge, squeezing it against
+/// the tank wall for 21.4 m at CPA 2.33 m). Table 7.9 orders PFM/A* (8.24) > PRM (7.43) >
+/// generic (3.30) from Table 7.8's 19.28 m / 1.50 m, 21.52 m / 2.48 m and 31.92 m / 1.00 m.
+#[test]
+fn simulated_case_study_1_orders_the_autonomies_as_table_7_9() {
+    let s = Scenario::load(fixture("case-study-1.toml")).unwrap();
+    let names: Vec<&str> = s.autonomies.iter().map(|a| a.name.as_str()).collect();
+    assert_eq!(names, ["PFM/A*", "PRM", "generic"]);
+    let runs = simulated_case_study_1(&s, s.seed);
+    let [pfm, prm, generic] = [runs[0], runs[1], runs[2]];
+    assert!(pfm.2 > prm.2 && prm.2 > generic.2, "{runs:?}");
+    // Table 7.8-like metrics. PFM/A*: near the A* path around the 1.45 m configuration-space
+    // obstacle (18.54 m), about 2 m off the obstacle; seed 1 gives 20.18 m, 1.87 m, 8.12.
+    assert!(
+        (19.0..21.0).contains(&pfm.0) && (1.5..2.3).contains(&pfm.1),
+        "{pfm:?}"
+    );
+    assert!(pfm.2 > 7.8, "{pfm:?}");
+    // PRM (seed 1: 20.63 m, 1.36 m, 7.28) and the scripted generic path (31.72 m, 1.00 m, 2.53).
+    assert!(
+        (18.0..25.0).contains(&prm.0) && (0.8..2.6).contains(&prm.1),
+        "{prm:?}"
+    );
+    assert!((31.0..32.5).contains(&generic.0) && (0.9..1.1).contains(&generic.1));
+    assert!(generic.2 < 3.5, "{generic:?}");
+}
+
+/// PRM's roadmap is random, so the order is checked over seeds: PFM/A* beats PRM on most
+/// (26 of seeds 1-30 in release runs; on 7 of 1-10, losing where PRM's roadmap happens to
+/// pass about 2 m from the obstacle on a short route, which the rule base rewards), and on
+/// average; the generic path is last on every seed.
+#[test]
+fn simulated_case_study_1_order_holds_over_prm_seeds() {
+    let s = Scenario::load(fixture("case-study-1.toml")).unwrap();
+    let (mut wins, mut pfm_sum, mut prm_sum) = (0, 0.0, 0.0);
+    let seeds = 1..=10u64;
+    let n = seeds.clone().count() as f64;
+    for seed in seeds {
+        let r = simulated_case_study_1(&s, seed);
+        wins += usize::from(r[0].2 > r[1].2);
+        pfm_sum += r[0].2;
+        prm_sum += r[1].2;
+        assert!(
+            r[2].2 < r[0].2 - 4.0 && r[2].2 < r[1].2 - 3.0,
+            "seed {seed}: {r:?}"
+        );
+    }
+    assert!(wins >= 7, "PFM/A* beat PRM on {wins} of 10 seeds");
+    assert!(
+        pfm_sum / n > prm_sum / n + 0.2,
+        "{} vs {}",
+        pfm_sum / n,
+        prm_sum / n
+    );
 }

@@ -1,5 +1,5 @@
-//! Runs the Case Study I fixture (fast mode) and checks what Table 7.9 shows: the circuitous
-//! "generic planner" scores far below PFM/A* and PRM.
+//! Runs the Case Study I fixture (fast mode) and checks what Table 7.9 shows: PFM/A* scores
+//! above PRM, and the circuitous "generic planner" far below both.
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let path = concat!(
@@ -28,5 +28,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "{planner}: {s} vs generic {generic}"
         );
     }
+    assert!(mission("PFM/A*").crisp > mission("PRM").crisp);
     Ok(())
 }

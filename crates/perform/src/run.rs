@@ -20,6 +20,22 @@
 //! inflation radius into the planning grid; if the remaining path now crosses a blocked cell,
 //! the autonomy replans from where the vehicle is (unless `replan = false`).
 //!
+//! # The hybrid PFM/A* planner
+//!
+//! `planner = "hybrid"` is assembled here rather than through the registry, so that each of
+//! its layers sees the world the dissertation describes (section 3.2.1): A* plans on the
+//! configuration space (the planning grid, obstacles grown by the safety buffer and the
+//! vehicle's footprint radius: "unless obstacles are inflated in the configuration space,
+//! A*-generated paths typically tightly follow the obstacle perimeter"), while the repulsion
+//! of eq 3.6 acts on `d_o`, "the distance between the robot and the obstacle": the obstacles
+//! grown by the footprint radius alone, without the buffer. Repelling from the buffered grid
+//! would count the buffer twice: the range of influence `s` would start at the buffer's edge,
+//! and in the UNH tank of Case Study I that band (1 m buffer + 0.45 m footprint + 2 m) is
+//! wider than the 3.3 m passage between the obstacle and the tank wall, squeezing the descent
+//! against the wall (21.4 m, CPA 2.33 m, where Table 7.8 has 19.28 m, CPA 1.50 m). The
+//! descent is checked against the same footprint grid, so it may enter the buffer (the
+//! repulsion keeps it out where it must) but never the hull's clearance.
+//!
 //! A segment ends when its guidance finishes (run event `task-complete`), at its time limit
 //! (`timeout`), or at the first battery warning, fault or obstacle detection for which the
 //! task has a transition (`battery-warning`, `fault`, `obstacle-detected`); the log is cut at
@@ -656,6 +672,10 @@ struct FlyCtx<'a> {
     planner_params: toml::Table,
     inflation: Real,
     plan_grid: OccupancyGrid,
+    /// The obstacles grown by the vehicle's footprint radius only: what the hybrid
+    /// planner's repulsion measures `d_o` from (see the module docs).
+    footprint_grid: OccupancyGrid,
+    footprint: Real,
     layer: OccupancyGrid,
     world: World,
     sim: SimConfig,
@@ -827,6 +847,26 @@ fn setup<'a>(
     }
     let mut known: Vec<Obstacle> = map.obstacles().to_vec();
     known.extend(inst.known.iter().cloned());
+    // A raster map has no shapes: its raster cells stand for the obstacles themselves.
+    let footprint = map.vehicle_radius();
+    let mut footprint_grid = if map.is_raster() {
+        map.base_grid().clone()
+    } else {
+        OccupancyGrid::new(*map.grid().geometry(), CellState::Free).map_err(|e| {
+            PerformError::InvalidValue {
+                name: "footprint grid".into(),
+                value: String::new(),
+                reason: e.to_string(),
+            }
+        })?
+    };
+    footprint_grid
+        .rasterise(&known, footprint)
+        .map_err(|e| PerformError::InvalidValue {
+            name: "known obstacles".into(),
+            value: format!("{} shapes", known.len()),
+            reason: e.to_string(),
+        })?;
     let mut world =
         World::from_obstacles(&known, &inst.unknown).map_err(|e| PerformError::InvalidValue {
             name: "world".into(),
@@ -906,6 +946,8 @@ fn setup<'a>(
         planner_params,
         inflation,
         plan_grid,
+        footprint_grid,
+        footprint,
         layer,
         world,
         sim,
@@ -962,6 +1004,14 @@ impl FlyCtx<'_> {
         for &goal in via {
             let leg = match self.leg_planner()? {
                 None => vec![at, goal],
+                Some(p) if p.name() == "hybrid" => plan_hybrid_leg(
+                    &self.planner_params,
+                    &self.plan_grid,
+                    &self.footprint_grid,
+                    at,
+                    goal,
+                    tolerance,
+                )?,
                 Some(p) => plan_leg(p.as_ref(), &self.plan_grid, at, goal, tolerance)?,
             };
             path.extend(leg.into_iter().skip(1));
@@ -1017,6 +1067,92 @@ fn plan_leg(
     if (path[path.len() - 1] - goal).norm() > 1e-9 {
         path.push(goal);
     }
+    dedup(&mut path);
+    Ok(path)
+}
+
+/// One leg of the hybrid PFM/A* planner (Hybrid in the planners crate, section 3.2.1):
+/// A* on the configuration-space `grid`, the goal attraction (eq 3.5), the repulsion
+/// (eq 3.6) from `footprint` (the obstacles grown by the footprint radius only) and the
+/// A*-path attraction (eq 3.7), followed from `from`; the descent is checked against
+/// `footprint`. See the module docs for why the repulsion does not use `grid`.
+fn plan_hybrid_leg(
+    params: &toml::Table,
+    grid: &OccupancyGrid,
+    footprint: &OccupancyGrid,
+    from: Point,
+    goal: Point,
+    tolerance: Real,
+) -> Result<Vec<Point>, PerformError> {
+    use planners::field::{
+        FieldLayer, GoalAttraction, LayeredField, ObstacleRepulsion, PathAttraction,
+    };
+    use planners::graph::{AStar, AStarParams};
+    use planners::hybrid::HybridParams;
+    let bad = |e: &dyn std::fmt::Display| PerformError::InvalidValue {
+        name: "planner hybrid".into(),
+        value: format!(
+            "({:.2}, {:.2}) -> ({:.2}, {:.2})",
+            from.x, from.y, goal.x, goal.y
+        ),
+        reason: e.to_string(),
+    };
+    let p: HybridParams = toml::Value::Table(params.clone())
+        .try_into()
+        .map_err(|e: toml::de::Error| bad(&e))?;
+    p.validate().map_err(|e| bad(&e))?;
+    let astar = AStar::new(AStarParams {
+        connection_distance: p.astar_connection_distance,
+        ..AStarParams::default()
+    })
+    .map_err(|e| bad(&e))?;
+    // A* starts from the nearest free cell of the configuration space when the vehicle is
+    // inside the buffer (the descent itself starts where the vehicle is).
+    let astar_start = if grid.point_free(from) {
+        from
+    } else {
+        nearest_free(grid, from).ok_or_else(|| PerformError::InvalidValue {
+            name: "plan start".into(),
+            value: format!("({:.2}, {:.2})", from.x, from.y),
+            reason: "no free cell near the vehicle".into(),
+        })?
+    };
+    let astar_plan = astar
+        .plan(&Problem {
+            grid,
+            checker: None,
+            start: astar_start,
+            goal,
+            goal_tolerance: 0.0,
+        })
+        .map_err(|e| bad(&e))?;
+    let mut waypoints = vec![from];
+    waypoints.extend(astar_plan.waypoints);
+    dedup(&mut waypoints);
+    let layers: Vec<Box<dyn FieldLayer>> = vec![
+        Box::new(GoalAttraction::new(goal, p.alpha).map_err(|e| bad(&e))?),
+        Box::new(
+            ObstacleRepulsion::new(footprint, p.beta, p.influence, p.repel_boundary)
+                .map_err(|e| bad(&e))?,
+        ),
+        Box::new(PathAttraction::new(&waypoints, p.k_a, p.waypoint_spacing).map_err(|e| bad(&e))?),
+    ];
+    let field = LayeredField::new(footprint, layers);
+    let streamline = p
+        .pfm()
+        .streamline(tolerance.min(0.5 * grid.geometry().resolution()));
+    let start = if footprint.point_free(from) {
+        from
+    } else {
+        nearest_free(footprint, from).unwrap_or(from)
+    };
+    let line = field.streamline(start, goal, &streamline, footprint);
+    if let Some(e) = line.error(goal, streamline.max_steps) {
+        return Err(bad(&e));
+    }
+    let mut path = Vec::with_capacity(line.points.len() + 1);
+    path.push(from);
+    path.extend(line.points);
     dedup(&mut path);
     Ok(path)
 }
@@ -1175,6 +1311,9 @@ impl ReplanHook<OccupancyGrid> for Replanner<'_, '_> {
             .collect();
         let inflation = self.ctx.inflation;
         let changed = self.ctx.plan_grid.rasterise(&marks, inflation).unwrap_or(0);
+        let footprint = self.ctx.footprint;
+        // Ignoring the count: the footprint grid only matters once the planning grid changed.
+        let _ = self.ctx.footprint_grid.rasterise(&marks, footprint);
         if !self.enabled || changed == 0 || !self.has_planner() {
             return None;
         }
