@@ -1,7 +1,7 @@
 //! Our side of the OMPL comparison (`bench/ompl_compare.py` runs it): RRT, RRT-Connect and
 //! PRM time to first solution on the benchmark grids, 20 seeds each, with the path length
 //! before and after greedy shortcutting; writes the problems (occupancy, start, goal, range)
-//! and our results as JSON for the OMPL side.
+//! and our results (times, lengths, shortcut paths) as JSON for the OMPL side.
 //!
 //! `cargo run --release -p planners --example sampling_compare -- OUT.json [SEEDS]`
 //!
@@ -217,6 +217,7 @@ fn main() {
         for (pi, name) in ["rrt", "rrt-connect", "prm"].iter().enumerate() {
             let (mut times, mut lengths, mut shortcut) = (Vec::new(), Vec::new(), Vec::new());
             let mut nodes = Vec::new();
+            let mut short_paths = Vec::new();
             let mut reproducible = true;
             for seed in 0..seeds {
                 let p = planner(name, seed, range);
@@ -245,6 +246,14 @@ fn main() {
                 times.push(best);
                 lengths.push(planners::path_length(&w));
                 shortcut.push(planners::path_length(&short));
+                short_paths.push(format!(
+                    "[{}]",
+                    short
+                        .iter()
+                        .map(|q| format!("[{}, {}]", q.x, q.y))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ));
             }
             println!(
                 "{:<20} {:<12} {:>10.3} {:>10.2} {:>10.2}  {}",
@@ -263,8 +272,8 @@ fn main() {
             };
             write!(
                 json,
-                "{}\"{}\": {{\"ms\": [{}], \"length\": [{}], \"shortcut\": [{}], \"nodes\": [{}], \"reproducible\": {}}}",
-                if pi > 0 { ", " } else { "" }, name, list(&times), list(&lengths), list(&shortcut), list(&nodes), reproducible
+                "{}\"{}\": {{\"ms\": [{}], \"length\": [{}], \"shortcut\": [{}], \"nodes\": [{}], \"paths\": [{}], \"reproducible\": {}}}",
+                if pi > 0 { ", " } else { "" }, name, list(&times), list(&lengths), list(&shortcut), list(&nodes), short_paths.join(", "), reproducible
             )
             .unwrap();
         }
