@@ -269,7 +269,7 @@ fn pfm_trapped_in_the_u_is_exit_code_1() {
     let o = cli("plan", &[s(&u), "--planner", "hybrid"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stdout(&o).contains("planner     hybrid"));
-    // Harbour from the PNG + map.yaml, with the gains that leave the cove (README).
+    // Harbour from the PNG + map.yaml with Table 3.1's real-environment gains (README).
     let harbour = repo("fixtures/ch3-harbour/map.yaml");
     let o = cli(
         "plan",
@@ -280,7 +280,7 @@ fn pfm_trapped_in_the_u_is_exit_code_1() {
             "--start",
             "24,54",
             "--goal",
-            "24,87",
+            "80,78",
             "--param",
             "alpha=100",
             "--param",

@@ -219,11 +219,12 @@ fn hybrid(c: &mut Criterion) {
             "ch3-harbour",
             harbour.grid().clone(),
             Point::new(24.0, 54.0),
-            Point::new(24.0, 87.0),
+            Point::new(80.0, 78.0),
+            // Table 3.1, real environment.
             HybridParams {
                 alpha: 100.0,
                 beta: 20000.0,
-                k_a: 10_000.0,
+                k_a: 1000.0,
                 ..HybridParams::default()
             },
         ),

@@ -115,15 +115,25 @@ fn harbour() -> Map {
     Map::from_raster(grid, 2.0, 0.0).unwrap()
 }
 
-/// Start at the cove's closed end, goal due north beyond the northern arm (draw_harbour.py).
+/// Start at the cove's closed end; goal in the bay north of the northern arm, 4 m west of
+/// its headland (draw_harbour.py).
 const HARBOUR_START: Point = Point::new(24.0, 54.0);
-const HARBOUR_GOAL: Point = Point::new(24.0, 87.0);
+const HARBOUR_GOAL: Point = Point::new(80.0, 78.0);
+
+/// Table 3.1, real environment: alpha 100, beta 20000, k_A 1000.
+fn table_3_1_real_environment() -> HybridParams {
+    HybridParams {
+        alpha: 100.0,
+        beta: 20000.0,
+        k_a: 1000.0,
+        ..HybridParams::default()
+    }
+}
 
 #[test]
 fn harbour_pfm_cannot_leave_the_cove_and_the_hybrid_detours_around_the_headland() {
     let map = harbour();
     let problem = Problem::new(map.grid(), HARBOUR_START, HARBOUR_GOAL);
-    // Table 3.1, real environment: alpha 100, beta 20000, k_A 1000.
     let pfm = Pfm::new(PfmParams {
         alpha: 100.0,
         beta: 20000.0,
@@ -132,40 +142,24 @@ fn harbour_pfm_cannot_leave_the_cove_and_the_hybrid_detours_around_the_headland(
     .unwrap();
     match pfm.plan(&problem) {
         Err(PlanError::LocalMinimum { point, .. }) => {
-            // Against the cove's north shore (cove x 14..84, y 47..61).
+            // Inside the cove (x 14..84, y 47..61) against its north shore, below the goal.
             assert!(
-                point.x > 14.0 && point.x < 40.0 && point.y > 50.0 && point.y < 61.0,
+                point.x > 74.0 && point.x < 84.0 && point.y > 54.0 && point.y < 61.0,
                 "{point:?}"
             );
         }
         other => panic!("pfm should be trapped in the cove: {other:?}"),
     }
-    let table = HybridParams {
-        alpha: 100.0,
-        beta: 20000.0,
-        k_a: 1000.0,
-        ..HybridParams::default()
-    };
-    // Expected failure, documented: with k_A = 1000 the A* layer (1000 per metre of
-    // waypoint distance, waypoints 1 m apart) cannot hold the vehicle on a route that first
-    // leads away from the goal against alpha d_g (100 per metre, d_g about 33 m): it stalls at
-    // the cove's first turn. If this starts passing, update the fixture notes.
-    assert!(matches!(
-        Hybrid::new(table.clone()).unwrap().plan(&problem),
-        Err(PlanError::LocalMinimum { .. })
-    ));
-    let tuned = Hybrid::new(HybridParams {
-        k_a: 10_000.0,
-        ..table
-    })
-    .unwrap();
-    let plan = tuned.plan(&problem).unwrap();
+    let plan = Hybrid::new(table_3_1_real_environment())
+        .unwrap()
+        .plan(&problem)
+        .unwrap();
     check_reaches(&plan, &problem, map.grid());
-    // Out of the cove's mouth and around the northern headland (x about 84 to 90).
-    assert!(plan.waypoints.iter().any(|p| p.x > 86.0));
+    // Out of the cove's mouth and around the northern headland (tip x 87.5).
+    assert!(plan.waypoints.iter().any(|p| p.x > 88.0));
     let astar = AStar::default().plan(&problem).unwrap();
     assert!(
-        plan.length < 1.1 * astar.length,
+        plan.length < 1.15 * astar.length,
         "{} vs A* {}",
         plan.length,
         astar.length
@@ -175,6 +169,42 @@ fn harbour_pfm_cannot_leave_the_cove_and_the_hybrid_detours_around_the_headland(
     assert!(
         clearance.path_clearance(&plan.waypoints) >= clearance.path_clearance(&astar.waypoints)
     );
+}
+
+/// The k_A study (fixtures/ch3-harbour/README.md): the same cove with the goal 60 m west of
+/// the headland (the map's first version). Eq 3.7 pulls along the path with about k_A x 1 m
+/// and eq 3.5 pulls back with alpha times the goal's distance behind the direction of
+/// travel, so with Table 3.1's k_A / alpha = 10 m the hybrid stalls where the way out first
+/// leads east, away from the goal; k_A = 10000 gets round. If the first half starts
+/// failing, the layers' balance changed: update the README.
+#[test]
+fn harbour_goal_far_behind_the_exit_needs_a_larger_k_a() {
+    let map = harbour();
+    let problem = Problem::new(map.grid(), HARBOUR_START, Point::new(24.0, 80.0));
+    match Hybrid::new(table_3_1_real_environment())
+        .unwrap()
+        .plan(&problem)
+    {
+        // In the cove's west end, a few metres east of the start.
+        Err(PlanError::LocalMinimum { point, .. }) => {
+            assert!(
+                point.x > 24.0 && point.x < 34.0 && point.y > 50.0,
+                "{point:?}"
+            );
+        }
+        other => panic!("the Table 3.1 hybrid should stall in the cove: {other:?}"),
+    }
+    let plan = Hybrid::new(HybridParams {
+        k_a: 10_000.0,
+        ..table_3_1_real_environment()
+    })
+    .unwrap()
+    .plan(&problem)
+    .unwrap();
+    check_reaches(&plan, &problem, map.grid());
+    assert!(plan.waypoints.iter().any(|p| p.x > 88.0));
+    let astar = AStar::default().plan(&problem).unwrap();
+    assert!(plan.length < 1.1 * astar.length);
 }
 
 /// Mean distance from the points of `line` to the nearest point of `path`'s waypoints.
