@@ -7,7 +7,10 @@
 //!
 //! `cargo bench -p planners --bench grid_search`; `PERFORM_BENCH_QUICK=1` for a short run,
 //! `PERFORM_BENCH_NO_REPORT=1` to skip the report (then criterion's filter, e.g. `-- arena2`,
-//! selects groups).
+//! selects groups). `PERFORM_BENCH_ONLY=astar` (or `pathfinding`, `jps`, ...) runs just
+//! that planner once over every query, prints expansions per map and exits: a short,
+//! repeatable workload for `valgrind --tool=callgrind` or `perf record`;
+//! `PERFORM_BENCH_MAP=arena2` narrows it to one map.
 #![allow(clippy::print_stdout, clippy::print_stderr, missing_docs)]
 
 use criterion::{BenchmarkId, Criterion};
@@ -289,8 +292,63 @@ fn criterion_benches(c: &mut Criterion, benches: &[Bench]) {
     }
 }
 
+/// The `PERFORM_BENCH_ONLY` workload: one planner, each query once, per-map expansions.
+fn profile_only(benches: &[Bench], planner: &str) {
+    let map = std::env::var("PERFORM_BENCH_MAP").ok();
+    for b in benches {
+        if map.as_deref().is_some_and(|m| m != b.name) {
+            continue;
+        }
+        let t = Instant::now();
+        let mut expansions = 0;
+        let mut digest = 0xcbf2_9ce4_8422_2325u64;
+        if planner == "pathfinding" {
+            let free: Vec<bool> = b
+                .grid
+                .states()
+                .iter()
+                .map(|&s| s == grid::CellState::Free)
+                .collect();
+            let (w, h) = (
+                b.grid.geometry().width() as i32,
+                b.grid.geometry().height() as i32,
+            );
+            for q in &b.queries {
+                expansions += pathfinding_astar_on(&free, w, h, q.start, q.goal).1;
+            }
+        } else {
+            let (_, search) = ours()
+                .into_iter()
+                .find(|(name, _)| *name == planner)
+                .unwrap_or_else(|| panic!("unknown planner {planner}"));
+            let mut ctx = SearchContext::new();
+            for q in &b.queries {
+                let path = search
+                    .search(&b.search, &mut ctx, q.start, q.goal)
+                    .unwrap();
+                expansions += path.expansions;
+                // FNV-1a over the cells: a change of tie-breaking shows as a new digest.
+                for c in &path.cells {
+                    for v in [c.x, c.y] {
+                        digest = (digest ^ v as u32 as u64).wrapping_mul(0x100_0000_01b3);
+                    }
+                }
+            }
+        }
+        println!(
+            "{:<16} {planner}: {expansions} expansions in {:.3} ms, paths {digest:016x}",
+            b.name,
+            t.elapsed().as_secs_f64() * 1e3
+        );
+    }
+}
+
 fn main() {
     let benches = load();
+    if let Ok(planner) = std::env::var("PERFORM_BENCH_ONLY") {
+        profile_only(&benches, &planner);
+        return;
+    }
     if std::env::var_os("PERFORM_BENCH_NO_REPORT").is_none() {
         report(&benches);
     }
