@@ -790,7 +790,13 @@ fn unit_loop<H: Fn(u32, u32) -> u64, const COSTS: bool>(
             } else {
                 STEP[d]
             };
-            let g = node.g.saturating_add(step);
+            // Without a cost layer a step is at most one diagonal, so g stays below
+            // 2^32 cells x 2^21 units and cannot overflow; cost-layer factors are unbounded.
+            let g = if COSTS {
+                node.g.saturating_add(step)
+            } else {
+                node.g + step
+            };
             // One branch: unseen (an older stamp), or cheaper than the best known. A closed
             // node is never cheaper under a consistent heuristic; under an inconsistent one
             // (weighted, Manhattan on 8 moves) it is reopened, as A* must to stay optimal.

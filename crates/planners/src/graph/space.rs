@@ -401,65 +401,189 @@ const H_SHIFT: u32 = 12;
 
 /// A min-priority queue of packed `u128` keys `f (64 bits) | h (28 bits) | insertion
 /// counter (36 bits)`, with an insertion log that maps each counter to its node. Keys are
-/// unique (the counter), small (16 bytes) and compared with one integer comparison.
+/// unique (the counter) and pop smallest first, exactly as from one binary heap.
 ///
-/// The queue is a binary heap plus one "hot" key kept outside it. A push smaller than the
-/// hot key takes its place (the old one goes to the heap); a pop takes the hot key when it
-/// is smaller than the heap's top. On the plateaus of equal `f` that grid searches cross,
-/// the child just pushed is usually the next one popped, and then skips the heap entirely.
-/// The pop order is exactly that of a plain heap.
-#[derive(Debug, Default)]
+/// The layout follows how A* uses the queue. Under a consistent heuristic `f` never
+/// decreases from a node to its children, so `f` is keyed by a radix heap (Ahuja,
+/// Mehlhorn, Orlin and Tarjan 1990): a push is an append to the bucket named by the
+/// highest bit in which `f` differs from the current level's, and each entry moves between
+/// buckets only a few times. Entries of the current (smallest) `f` form the *level*,
+/// ordered by the low 64 bits `h | counter`. There the order runs the other way: a child
+/// on the same level has a smaller `h` than its parent, so it is smaller than every entry
+/// left in the level. The level is therefore a stack sorted with its minimum on top, where
+/// such pushes are O(1), plus a binary heap ("spill") for the keys that are not the new
+/// minimum (plain Dijkstra, whose equal `h` makes insertion order decide). Keys with `f`
+/// below the level (an inconsistent heuristic, Theta*'s any-angle parents) go to a binary
+/// heap of full keys ("below"), and a pop takes the smaller minimum, so any push order is
+/// served correctly.
+#[derive(Debug)]
 struct OpenList {
-    heap: BinaryHeap<Reverse<u128>>,
-    hot: Option<u128>,
+    /// `f` of the level. Radix entries have a larger `f`; `below` entries a smaller one.
+    level_f: u64,
+    /// Level keys `h | counter`, sorted with the minimum last.
+    stack: Vec<u64>,
+    /// Level keys pushed when they were not below the stack's minimum.
+    spill: BinaryHeap<Reverse<u64>>,
+    /// `buckets[b]` holds the radix entries `(f, h | counter)` whose `f` has bit `b` as
+    /// its highest bit differing from `level_f`.
+    buckets: Vec<Vec<(u64, u64)>>,
+    /// Bit `b` is set when `buckets[b]` is non-empty.
+    occupied: u64,
+    /// Full keys with `f < level_f`.
+    below: BinaryHeap<Reverse<u128>>,
     log: Vec<u32>,
+}
+
+impl Default for OpenList {
+    fn default() -> Self {
+        Self {
+            level_f: 0,
+            stack: Vec::new(),
+            spill: BinaryHeap::new(),
+            buckets: (0..64).map(|_| Vec::new()).collect(),
+            occupied: 0,
+            below: BinaryHeap::new(),
+            log: Vec::new(),
+        }
+    }
 }
 
 impl OpenList {
     fn clear(&mut self) {
-        self.heap.clear();
-        self.hot = None;
+        let mut occupied = self.occupied;
+        while occupied != 0 {
+            self.buckets[occupied.trailing_zeros() as usize].clear();
+            occupied &= occupied - 1;
+        }
+        self.occupied = 0;
+        self.level_f = 0;
+        self.stack.clear();
+        self.spill.clear();
+        self.below.clear();
         self.log.clear();
     }
 
     #[inline]
+    fn level_is_empty(&self) -> bool {
+        self.stack.is_empty() && self.spill.is_empty()
+    }
+
+    #[inline]
+    fn level_push(&mut self, low: u64) {
+        match self.stack.last() {
+            Some(&min) if min < low => self.spill.push(Reverse(low)),
+            _ => self.stack.push(low),
+        }
+    }
+
+    /// Appends a radix entry with `f > level_f` to its bucket.
+    #[inline]
+    fn bucket_push(&mut self, f: u64, low: u64) {
+        let b = 63 - (f ^ self.level_f).leading_zeros() as usize;
+        self.buckets[b].push((f, low));
+        self.occupied |= 1 << b;
+    }
+
+    #[inline]
     fn push(&mut self, f: u64, h: u64, node: u32) {
-        let counter = self.log.len() as u128;
+        let counter = self.log.len() as u64;
         debug_assert!(counter < 1 << COUNTER_BITS, "insertion counter overflow");
         // h at 1/256-cell resolution; beyond 2^20 cells of remaining distance ties fall
         // through to insertion order, still deterministic.
-        let h_key = (h >> H_SHIFT).min((1 << H_BITS) - 1) as u128;
-        let key = ((f as u128) << 64) | (h_key << COUNTER_BITS) | counter;
+        let h_key = (h >> H_SHIFT).min((1 << H_BITS) - 1);
+        let low = (h_key << COUNTER_BITS) | counter;
         self.log.push(node);
-        match self.hot {
-            Some(hot) if hot < key => self.heap.push(Reverse(key)),
-            Some(hot) => {
-                self.heap.push(Reverse(hot));
-                self.hot = Some(key);
+        if f == self.level_f {
+            self.level_push(low);
+        } else if f > self.level_f {
+            self.bucket_push(f, low);
+        } else if self.occupied == 0 && self.level_is_empty() {
+            // Lowering the level is safe while nothing is queued above it.
+            self.level_f = f;
+            self.level_push(low);
+        } else {
+            self.below.push(Reverse(((f as u128) << 64) | low as u128));
+        }
+    }
+
+    /// Refills an empty level from the lowest radix bucket; returns whether the level is
+    /// non-empty.
+    #[inline]
+    fn settle(&mut self) -> bool {
+        if !self.level_is_empty() {
+            return true;
+        }
+        if self.occupied == 0 {
+            return false;
+        }
+        // The lowest non-empty bucket holds the smallest f; once it is the level's, every
+        // other entry of the bucket differs from it only below bit `b` and moves down.
+        let b = self.occupied.trailing_zeros() as usize;
+        self.occupied &= !(1 << b);
+        let mut entries = std::mem::take(&mut self.buckets[b]);
+        let f = entries
+            .iter()
+            .map(|e| e.0)
+            .min()
+            .expect("cannot fail: the bucket is occupied");
+        self.level_f = f;
+        for &(ef, low) in &entries {
+            if ef == f {
+                self.stack.push(low);
+            } else {
+                self.bucket_push(ef, low);
             }
-            None => self.hot = Some(key),
+        }
+        entries.clear();
+        self.buckets[b] = entries;
+        self.stack.sort_unstable_by(|a, b| b.cmp(a));
+        true
+    }
+
+    /// The smallest level key, from the stack or the spill.
+    #[inline]
+    fn level_min(&self) -> Option<u64> {
+        match (self.stack.last(), self.spill.peek()) {
+            (Some(&s), Some(t)) => Some(s.min(t.0)),
+            (s, t) => s.copied().or(t.map(|t| t.0)),
         }
     }
 
     #[inline]
-    fn peek(&self) -> Option<u128> {
-        let top = self.heap.peek().map(|k| k.0);
-        match (self.hot, top) {
-            (Some(h), Some(t)) => Some(h.min(t)),
-            (h, t) => h.or(t),
+    fn peek(&mut self) -> Option<u128> {
+        self.settle();
+        let level = self
+            .level_min()
+            .map(|low| ((self.level_f as u128) << 64) | low as u128);
+        match (level, self.below.peek()) {
+            (Some(l), Some(b)) => Some(l.min(b.0)),
+            (l, b) => l.or(b.map(|b| b.0)),
         }
     }
 
     #[inline]
     fn pop(&mut self) -> Option<u128> {
-        match (self.hot, self.heap.peek()) {
-            (Some(h), Some(t)) if t.0 < h => self.heap.pop().map(|k| k.0),
-            (Some(h), _) => {
-                self.hot = None;
-                Some(h)
-            }
-            (None, _) => self.heap.pop().map(|k| k.0),
+        if !self.settle() {
+            return self.below.pop().map(|k| k.0);
         }
+        let top = self.stack.last().copied();
+        let (low, from_stack) = match (top, self.spill.peek()) {
+            (Some(s), Some(t)) if t.0 < s => (t.0, false),
+            (Some(s), _) => (s, true),
+            (None, t) => (t.expect("cannot fail: the level is non-empty").0, false),
+        };
+        let key = ((self.level_f as u128) << 64) | low as u128;
+        if let Some(b) = self.below.peek()
+            && b.0 < key
+        {
+            return self.below.pop().map(|k| k.0);
+        }
+        if from_stack {
+            self.stack.pop();
+        } else {
+            self.spill.pop();
+        }
+        Some(key)
     }
 
     #[inline]
@@ -525,7 +649,7 @@ impl SearchContext {
 
     /// The smallest `f` on the open list.
     #[inline]
-    pub(crate) fn peek_f(&self) -> Option<u64> {
+    pub(crate) fn peek_f(&mut self) -> Option<u64> {
         self.open.peek().map(|k| (k >> 64) as u64)
     }
 }
@@ -664,18 +788,26 @@ mod tests {
         assert_eq!(ctx.pop(), None);
     }
 
-    #[test]
-    fn open_list_pops_in_key_order() {
-        // A deterministic pseudo-random sequence of pushes and pops against a sorted model.
+    /// Drives an open list with a deterministic pseudo-random sequence of pushes, peeks
+    /// and pops and checks every pop against a sorted model. `monotone` draws each `f`
+    /// at or above the last popped one, as A* with a consistent heuristic does (the radix
+    /// buckets and the level); otherwise `f` is arbitrary (the `below` heap too).
+    fn check_open_list(monotone: bool, f_range: u64) {
         let mut open = OpenList::default();
         let mut model: Vec<u128> = Vec::new();
         let mut x = 0x2545_f491_4f6c_dd1du64;
+        let mut floor = 0u64;
         for step in 0..20_000 {
             x ^= x << 13;
             x ^= x >> 7;
             x ^= x << 17;
             if !x.is_multiple_of(3) || model.is_empty() {
-                let (f, h) = (x % 50, ((x >> 8) % 7) << H_SHIFT);
+                let f = if monotone {
+                    floor + x % f_range
+                } else {
+                    x % f_range
+                };
+                let h = ((x >> 8) % 7) << H_SHIFT;
                 let counter = open.log.len() as u128;
                 open.push(f, h, step);
                 model.push(
@@ -684,12 +816,16 @@ mod tests {
             } else {
                 model.sort_unstable();
                 let expected = model.remove(0);
+                if x.is_multiple_of(5) {
+                    assert_eq!(open.peek(), Some(expected));
+                }
                 let key = open.pop().unwrap();
                 assert_eq!(key, expected);
                 assert_eq!(
                     open.log[(key & ((1 << COUNTER_BITS) - 1)) as usize],
                     open.node(key)
                 );
+                floor = (key >> 64) as u64;
             }
         }
         model.sort_unstable();
@@ -697,5 +833,13 @@ mod tests {
             assert_eq!(open.pop(), Some(expected));
         }
         assert_eq!(open.pop(), None);
+    }
+
+    #[test]
+    fn open_list_pops_in_key_order() {
+        check_open_list(false, 50);
+        check_open_list(false, 1 << 40);
+        check_open_list(true, 3);
+        check_open_list(true, 3_000_000);
     }
 }
