@@ -323,9 +323,7 @@ fn profile_only(benches: &[Bench], planner: &str) {
                 .unwrap_or_else(|| panic!("unknown planner {planner}"));
             let mut ctx = SearchContext::new();
             for q in &b.queries {
-                let path = search
-                    .search(&b.search, &mut ctx, q.start, q.goal)
-                    .unwrap();
+                let path = search.search(&b.search, &mut ctx, q.start, q.goal).unwrap();
                 expansions += path.expansions;
                 // FNV-1a over the cells: a change of tie-breaking shows as a new digest.
                 for c in &path.cells {
