@@ -536,7 +536,7 @@ impl OpenList {
         }
         entries.clear();
         self.buckets[b] = entries;
-        self.stack.sort_unstable_by(|a, b| b.cmp(a));
+        sort_descending(&mut self.stack);
         true
     }
 
@@ -589,6 +589,25 @@ impl OpenList {
     #[inline]
     fn node(&self, key: u128) -> u32 {
         self.log[(key & ((1 << COUNTER_BITS) - 1)) as usize]
+    }
+}
+
+/// Sorts `keys` with the largest first. A level is short (about ten entries on the Moving
+/// AI maps) and arrives nearly in order (later pushes have smaller `h`), which insertion
+/// sort finishes in about one comparison per key; long levels take the library sort.
+fn sort_descending(keys: &mut [u64]) {
+    if keys.len() > 32 {
+        keys.sort_unstable_by(|a, b| b.cmp(a));
+        return;
+    }
+    for i in 1..keys.len() {
+        let key = keys[i];
+        let mut j = i;
+        while j > 0 && keys[j - 1] < key {
+            keys[j] = keys[j - 1];
+            j -= 1;
+        }
+        keys[j] = key;
     }
 }
 
