@@ -415,9 +415,15 @@ const H_SHIFT: u32 = 12;
 /// minimum (plain Dijkstra, whose equal `h` makes insertion order decide). Keys with `f`
 /// below the level (an inconsistent heuristic, Theta*'s any-angle parents) go to a binary
 /// heap of full keys ("below"), and a pop takes the smaller minimum, so any push order is
-/// served correctly.
+/// served correctly. In front of all this sits one "hot" key, the smallest pushed since the
+/// last pop, which a pop returns without settling a level when a bound shows it is the
+/// minimum (the common case in corridors).
 #[derive(Debug)]
 struct OpenList {
+    /// The smallest key pushed since the last pop, kept out of the structure: in
+    /// corridors the child just pushed is usually popped next, and then needs neither a
+    /// bucket nor a level.
+    hot: Option<u128>,
     /// `f` of the level. Radix entries have a larger `f`; `below` entries a smaller one.
     level_f: u64,
     /// Level keys `h | counter`, sorted with the minimum last.
@@ -437,6 +443,7 @@ struct OpenList {
 impl Default for OpenList {
     fn default() -> Self {
         Self {
+            hot: None,
             level_f: 0,
             stack: Vec::new(),
             spill: BinaryHeap::new(),
@@ -456,6 +463,7 @@ impl OpenList {
             occupied &= occupied - 1;
         }
         self.occupied = 0;
+        self.hot = None;
         self.level_f = 0;
         self.stack.clear();
         self.spill.clear();
@@ -493,6 +501,21 @@ impl OpenList {
         let h_key = (h >> H_SHIFT).min((1 << H_BITS) - 1);
         let low = (h_key << COUNTER_BITS) | counter;
         self.log.push(node);
+        let key = ((f as u128) << 64) | low as u128;
+        match self.hot {
+            None => self.hot = Some(key),
+            Some(hot) if key < hot => {
+                self.hot = Some(key);
+                self.insert(hot);
+            }
+            Some(_) => self.insert(key),
+        }
+    }
+
+    /// Queues `key` in the level, the radix buckets or `below`.
+    #[inline]
+    fn insert(&mut self, key: u128) {
+        let (f, low) = ((key >> 64) as u64, key as u64);
         if f == self.level_f {
             self.level_push(low);
         } else if f > self.level_f {
@@ -549,8 +572,47 @@ impl OpenList {
         }
     }
 
+    /// Whether `key` is smaller than every key in the level, the buckets and `below`,
+    /// decided without settling: a key in bucket `b` has `f` at least `level_f` with bit
+    /// `b` set and the bits below it cleared.
+    #[inline]
+    fn below_the_rest(&self, key: u128) -> bool {
+        if self.below.peek().is_some_and(|b| b.0 < key) {
+            return false;
+        }
+        if let Some(low) = self.level_min() {
+            return key < (((self.level_f as u128) << 64) | low as u128);
+        }
+        if self.occupied == 0 {
+            return true;
+        }
+        let b = self.occupied.trailing_zeros();
+        let bound = ((self.level_f >> b) | 1) << b;
+        ((key >> 64) as u64) < bound
+    }
+
     #[inline]
     fn peek(&mut self) -> Option<u128> {
+        let rest = self.peek_rest();
+        match (self.hot, rest) {
+            (Some(h), Some(r)) => Some(h.min(r)),
+            (h, r) => h.or(r),
+        }
+    }
+
+    #[inline]
+    fn pop(&mut self) -> Option<u128> {
+        if let Some(hot) = self.hot.take() {
+            if self.below_the_rest(hot) {
+                return Some(hot);
+            }
+            self.insert(hot);
+        }
+        self.pop_rest()
+    }
+
+    #[inline]
+    fn peek_rest(&mut self) -> Option<u128> {
         self.settle();
         let level = self
             .level_min()
@@ -562,7 +624,7 @@ impl OpenList {
     }
 
     #[inline]
-    fn pop(&mut self) -> Option<u128> {
+    fn pop_rest(&mut self) -> Option<u128> {
         if !self.settle() {
             return self.below.pop().map(|k| k.0);
         }
