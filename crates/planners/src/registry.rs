@@ -197,6 +197,16 @@ impl PlannerEntry {
     /// # Errors
     /// As [`build`].
     pub fn build(&self, params: &[(&str, &str)]) -> Result<BoxedPlanner, RegistryError> {
+        (self.build)(self.table(params)?)
+    }
+
+    /// The TOML table of parameters that `name=value` pairs give, each value parsed as its
+    /// default's type (missing ones are left out and take defaults); what [`PlannerEntry::build`]
+    /// builds from, for callers that need the typed parameters (deserialize the table).
+    ///
+    /// # Errors
+    /// As [`build`], except the planner's own validation.
+    pub fn table(&self, params: &[(&str, &str)]) -> Result<toml::Table, RegistryError> {
         let defaults = self.defaults();
         let mut table = toml::Table::new();
         for &(name, raw) in params {
@@ -216,7 +226,7 @@ impl PlannerEntry {
                 });
             }
         }
-        (self.build)(table)
+        Ok(table)
     }
 
     /// Builds the planner from a TOML table of parameters (missing ones take defaults).
