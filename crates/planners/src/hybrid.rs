@@ -6,7 +6,7 @@ use crate::graph::{AStar, AStarParams};
 use crate::pfm::{PfmParams, check_gain, check_steps, descend};
 use crate::sampling::{check_endpoints, check_positive, checker_of};
 use crate::{Plan, PlanError, PlanStats, Planner, Problem};
-use grid::Real;
+use grid::{CellState, CollisionChecker, OccupancyGrid, Point, Real};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -135,41 +135,218 @@ impl Hybrid {
         &self.params
     }
 
-    /// Plans A* on the problem's grid and builds the layered field around its path.
+    /// Plans A* on the problem's grid and builds the layered field around its path; the
+    /// repulsion (eq 3.6) acts on the same grid. See [`Hybrid::build_with_footprint`] for
+    /// repulsion from a separate grid.
     ///
     /// # Errors
     /// A*'s errors (start or goal blocked, no path) and bad inputs.
     pub fn build(&self, problem: &Problem<'_>) -> Result<HybridField, PlanError> {
+        self.build_on(problem, None)
+    }
+
+    /// Like [`Hybrid::build`], but the obstacle repulsion (eq 3.6) measures `d_o` from
+    /// `footprint` (typically the obstacles grown by the vehicle's footprint radius alone)
+    /// while A* plans on `problem.grid` (the configuration space: obstacles grown by a
+    /// safety buffer as well). Section 3.2.1 inflates the configuration space for A* so
+    /// that its path keeps off the obstacles, and measures the repulsion from "the
+    /// obstacle"; repelling from the buffered grid would count the buffer twice, the range
+    /// of influence starting at the buffer's edge. The field lives on `footprint`: add
+    /// detected obstacles to it ([`LayeredField::add_obstacles`]) grown by the footprint
+    /// radius.
+    ///
+    /// A start inside `problem.grid`'s obstacles (a vehicle that drifted into the buffer)
+    /// is allowed: A* then starts from the nearest free cell centre, and the path layer
+    /// leads from the start to it.
+    ///
+    /// # Errors
+    /// [`PlanError::StartBlocked`] when no free cell of `problem.grid` lies within 50
+    /// cells of the start; [`PlanError::InvalidParameter`] when `footprint`'s geometry
+    /// differs from `problem.grid`'s; otherwise as [`Hybrid::build`].
+    ///
+    /// # Example
+    /// ```
+    /// use grid::{OccupancyGrid, Point};
+    /// use planners::Problem;
+    /// use planners::hybrid::{Hybrid, HybridParams};
+    ///
+    /// // The planning grid's obstacle is one cell wider (the buffer) than the footprint's.
+    /// let planning = OccupancyGrid::from_ascii(
+    ///     "..........\n....###...\n....###...\n....###...\n..........", Point::origin(), 1.0,
+    /// )?;
+    /// let footprint = OccupancyGrid::from_ascii(
+    ///     "..........\n..........\n.....#....\n..........\n..........", Point::origin(), 1.0,
+    /// )?;
+    /// let problem = Problem::new(&planning, Point::new(0.5, 2.5), Point::new(9.5, 2.5));
+    /// let hybrid = Hybrid::new(HybridParams::default())?;
+    /// let built = hybrid.build_with_footprint(&problem, &footprint)?;
+    /// assert_eq!(built.field.grid(), &footprint);
+    /// // A* kept to the buffered grid.
+    /// let cell = |p| planning.geometry().world_to_cell(p).unwrap();
+    /// assert!(built.astar.waypoints.iter().all(|&p| planning.is_free(cell(p))));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn build_with_footprint(
+        &self,
+        problem: &Problem<'_>,
+        footprint: &OccupancyGrid,
+    ) -> Result<HybridField, PlanError> {
+        if footprint.geometry() != problem.grid.geometry() {
+            return Err(PlanError::InvalidParameter {
+                name: "footprint",
+                value: format!(
+                    "{}x{} cells",
+                    footprint.geometry().width(),
+                    footprint.geometry().height()
+                ),
+                reason: "the footprint grid must have the planning grid's geometry",
+            });
+        }
+        self.build_on(problem, Some(footprint))
+    }
+
+    /// Plans as [`Planner::plan`] does, with the repulsion from `footprint` (see
+    /// [`Hybrid::build_with_footprint`]). The descent starts at `problem.start` (or, if
+    /// that is inside `footprint`'s obstacles, at the nearest free cell centre of
+    /// `footprint`, the plan still beginning at the start) and is checked against
+    /// `footprint`, or against `problem.checker` when one is given: it may enter the
+    /// buffer, where the repulsion keeps it out unless it must, but not the footprint.
+    ///
+    /// # Errors
+    /// As [`Hybrid::build_with_footprint`]; [`PlanError::LocalMinimum`],
+    /// [`PlanError::Oscillation`] or [`PlanError::BudgetExhausted`] when the descent does
+    /// not reach the goal.
+    pub fn plan_with_footprint(
+        &self,
+        problem: &Problem<'_>,
+        footprint: &OccupancyGrid,
+    ) -> Result<Plan, PlanError> {
+        let started = Instant::now();
+        problem.validate()?;
+        let built = self.build_with_footprint(problem, footprint)?;
+        let checker: &dyn CollisionChecker = match problem.checker {
+            Some(c) => c,
+            None => footprint,
+        };
+        let start = if checker.point_free(problem.start) {
+            problem.start
+        } else {
+            nearest_free(footprint, problem.start).unwrap_or(problem.start)
+        };
+        let stats = PlanStats {
+            expansions: built.astar.stats.expansions + built.field.forces().len() as u64,
+            ..PlanStats::default()
+        };
+        let mut plan = descend(
+            &built.field,
+            &Problem {
+                start,
+                checker: Some(checker),
+                ..*problem
+            },
+            &self.params.pfm().streamline(problem.goal_tolerance),
+            stats,
+            self.params.record_explored,
+            started,
+        )?;
+        if start != problem.start {
+            let mut waypoints = vec![problem.start];
+            waypoints.append(&mut plan.waypoints);
+            dedup(&mut waypoints);
+            plan = Plan {
+                explored: plan.explored,
+                ..Plan::from_waypoints(waypoints, plan.stats)
+            };
+        }
+        Ok(plan)
+    }
+
+    /// A* on `problem.grid` and the three layers, the repulsion on `footprint` if given.
+    fn build_on(
+        &self,
+        problem: &Problem<'_>,
+        footprint: Option<&OccupancyGrid>,
+    ) -> Result<HybridField, PlanError> {
         let p = &self.params;
         let astar = AStar::new(AStarParams {
             connection_distance: p.astar_connection_distance,
             ..AStarParams::default()
         })?;
+        // With a footprint grid the start may lie in the buffer: A* starts from the
+        // nearest free cell and the path layer leads there from the start.
+        let astar_start = match footprint {
+            Some(_) if !problem.grid.point_free(problem.start) => {
+                nearest_free(problem.grid, problem.start).ok_or(PlanError::StartBlocked {
+                    start: problem.start,
+                })?
+            }
+            _ => problem.start,
+        };
         let grid_problem = Problem {
             checker: None,
             goal_tolerance: 0.0,
+            start: astar_start,
             ..*problem
         };
         let astar_plan = astar.plan(&grid_problem)?;
+        let path = if footprint.is_some() {
+            let mut path = vec![problem.start];
+            path.extend(astar_plan.waypoints.iter().copied());
+            dedup(&mut path);
+            path
+        } else {
+            astar_plan.waypoints.clone()
+        };
+        let repulsion_grid = footprint.unwrap_or(problem.grid);
         let layers: Vec<Box<dyn FieldLayer>> = vec![
             Box::new(GoalAttraction::new(problem.goal, p.alpha)?),
             Box::new(ObstacleRepulsion::new(
-                problem.grid,
+                repulsion_grid,
                 p.beta,
                 p.influence,
                 p.repel_boundary,
             )?),
-            Box::new(PathAttraction::new(
-                &astar_plan.waypoints,
-                p.k_a,
-                p.waypoint_spacing,
-            )?),
+            Box::new(PathAttraction::new(&path, p.k_a, p.waypoint_spacing)?),
         ];
         Ok(HybridField {
-            field: LayeredField::new(problem.grid, layers),
+            field: LayeredField::new(repulsion_grid, layers),
             astar: astar_plan,
         })
     }
+}
+
+/// Drops points within a nanometre of the one before.
+fn dedup(path: &mut Vec<Point>) {
+    path.dedup_by(|a, b| (*a - *b).norm() < 1e-9);
+}
+
+/// The centre of the free cell nearest to `p` on the smallest square ring of cells around
+/// `p`'s cell that has one, searching up to 50 cells out.
+fn nearest_free(grid: &OccupancyGrid, p: Point) -> Option<Point> {
+    let g = grid.geometry();
+    let c = g.world_to_cell_unbounded(p)?;
+    let mut best: Option<(Real, Point)> = None;
+    for r in 1..=50i32 {
+        for dy in -r..=r {
+            for dx in -r..=r {
+                if dx.abs() != r && dy.abs() != r {
+                    continue;
+                }
+                let cell = c.offset(dx, dy);
+                if grid.state(cell) == Some(CellState::Free) {
+                    let q = g.cell_center(cell);
+                    let d = (q - p).norm();
+                    if best.is_none_or(|b| d < b.0) {
+                        best = Some((d, q));
+                    }
+                }
+            }
+        }
+        if best.is_some() {
+            break;
+        }
+    }
+    best.map(|b| b.1)
 }
 
 impl Planner for Hybrid {
@@ -177,6 +354,8 @@ impl Planner for Hybrid {
         "hybrid"
     }
 
+    /// Plans with the repulsion on the problem's own grid (single-grid behaviour; see
+    /// [`Hybrid::plan_with_footprint`] for a separate footprint grid).
     fn plan(&self, problem: &Problem<'_>) -> Result<Plan, PlanError> {
         let started = Instant::now();
         check_endpoints(problem, checker_of(problem))?;

@@ -611,3 +611,108 @@ fn recorded_field_segments_follow_the_force() {
         assert!(((b - a).norm() - 0.8).abs() < 1e-9);
     }
 }
+
+/// A disc of radius 2 m at (15, 7.5) in a 30 m x 15 m world of 0.5 m cells, rasterised with
+/// `inflation` metres.
+fn disc_world(inflation: Real) -> OccupancyGrid {
+    let geometry = GridGeometry::new(Point::origin(), 0.5, 60, 30).unwrap();
+    let mut grid = OccupancyGrid::new(geometry, CellState::Free).unwrap();
+    grid.rasterise(&[disc()], inflation).unwrap();
+    grid
+}
+
+fn disc() -> grid::Obstacle {
+    grid::Obstacle::Circle {
+        center: [15.0, 7.5],
+        radius: 2.0,
+    }
+}
+
+/// Closest approach of `path`'s points to the disc's edge, metres.
+fn disc_clearance(path: &[Point]) -> Real {
+    path.iter()
+        .map(|&p| disc().distance_to_point(p).unwrap())
+        .fold(Real::INFINITY, Real::min)
+}
+
+/// Two grids (the perform2 issue: `plan_hybrid_leg` moved into the planner): A* plans on
+/// the buffered grid (1.5 m buffer + 0.5 m footprint) while the repulsion and the descent
+/// see the footprint grid (0.5 m). With the range of influence starting at the footprint
+/// rather than the buffer's edge, the descent passes closer to the disc than the
+/// single-grid planner, whose repulsion reaches 2 + 2 + 5 = 9 m from the centre (closest
+/// approach 2.27 m against 3.01 m when written); it keeps off the footprint grid all the way.
+#[test]
+fn hybrid_repelling_from_the_footprint_passes_closer_than_from_the_buffer() {
+    let buffered = disc_world(2.0);
+    let footprint = disc_world(0.5);
+    let problem = Problem::new(&buffered, Point::new(2.0, 8.0), Point::new(28.0, 8.0));
+    let hybrid = Hybrid::new(HybridParams::default()).unwrap();
+
+    let single = hybrid.plan(&problem).unwrap();
+    check_reaches(&single, &problem, &buffered);
+    let two = hybrid.plan_with_footprint(&problem, &footprint).unwrap();
+    check_reaches(&two, &problem, &footprint);
+
+    let built = hybrid.build_with_footprint(&problem, &footprint).unwrap();
+    assert_eq!(built.field.grid(), &footprint);
+    assert_eq!(
+        built.astar.waypoints,
+        hybrid.build(&problem).unwrap().astar.waypoints
+    );
+
+    let (near_single, near_two) = (
+        disc_clearance(&single.waypoints),
+        disc_clearance(&two.waypoints),
+    );
+    // The A* path, on the buffered grid, keeps at least the 2 m inflation off the disc.
+    assert!(disc_clearance(&built.astar.waypoints) >= 2.0 - 1e-9);
+    assert!(
+        near_two < near_single - 0.5,
+        "footprint repulsion {near_two} m vs buffered {near_single} m"
+    );
+    // Still outside the footprint's 0.5 m (plus half a cell of rasterisation).
+    assert!(near_two > 0.5, "{near_two}");
+}
+
+/// A vehicle that drifted into the buffer: the single-grid planner rejects the start, the
+/// footprint planner starts A* from the nearest free cell and the descent from the start.
+#[test]
+fn hybrid_with_footprint_plans_from_inside_the_buffer() {
+    let buffered = disc_world(2.0);
+    let footprint = disc_world(0.5);
+    // 1.2 m from the disc's edge: inside the 2 m inflation, outside the 0.5 m one.
+    let start = Point::new(15.0, 7.5 - 3.2);
+    let problem = Problem::new(&buffered, start, Point::new(28.0, 8.0));
+    let hybrid = Hybrid::new(HybridParams::default()).unwrap();
+    assert!(matches!(
+        hybrid.plan(&problem),
+        Err(PlanError::StartBlocked { .. })
+    ));
+    let plan = hybrid.plan_with_footprint(&problem, &footprint).unwrap();
+    check_reaches(&plan, &problem, &footprint);
+    let astar = hybrid
+        .build_with_footprint(&problem, &footprint)
+        .unwrap()
+        .astar;
+    assert!(buffered.point_free(astar.waypoints[0]));
+    assert!((astar.waypoints[0] - start).norm() < 1.5);
+}
+
+#[test]
+fn hybrid_footprint_must_share_the_planning_grid_geometry() {
+    let buffered = disc_world(2.0);
+    let other = OccupancyGrid::new(
+        GridGeometry::new(Point::origin(), 1.0, 30, 15).unwrap(),
+        CellState::Free,
+    )
+    .unwrap();
+    let problem = Problem::new(&buffered, Point::new(2.0, 8.0), Point::new(28.0, 8.0));
+    let hybrid = Hybrid::new(HybridParams::default()).unwrap();
+    assert!(matches!(
+        hybrid.plan_with_footprint(&problem, &other),
+        Err(PlanError::InvalidParameter {
+            name: "footprint",
+            ..
+        })
+    ));
+}
