@@ -22,8 +22,9 @@
 //!
 //! # The hybrid PFM/A* planner
 //!
-//! `planner = "hybrid"` is assembled here rather than through the registry, so that each of
-//! its layers sees the world the dissertation describes (section 3.2.1): A* plans on the
+//! `planner = "hybrid"` plans with [`planners::hybrid::Hybrid::plan_with_footprint`] rather
+//! than the registry's single-grid `Planner::plan`, so that each of its layers sees the
+//! world the dissertation describes (section 3.2.1): A* plans on the
 //! configuration space (the planning grid, obstacles grown by the safety buffer and the
 //! vehicle's footprint radius: "unless obstacles are inflated in the configuration space,
 //! A*-generated paths typically tightly follow the obstacle perimeter"), while the repulsion
@@ -1071,11 +1072,11 @@ fn plan_leg(
     Ok(path)
 }
 
-/// One leg of the hybrid PFM/A* planner (Hybrid in the planners crate, section 3.2.1):
-/// A* on the configuration-space `grid`, the goal attraction (eq 3.5), the repulsion
-/// (eq 3.6) from `footprint` (the obstacles grown by the footprint radius only) and the
-/// A*-path attraction (eq 3.7), followed from `from`; the descent is checked against
-/// `footprint`. See the module docs for why the repulsion does not use `grid`.
+/// One leg of the hybrid PFM/A* planner ([`planners::hybrid::Hybrid`], section 3.2.1):
+/// A* on the configuration-space `grid`, the repulsion (eq 3.6) from `footprint` (the
+/// obstacles grown by the footprint radius only), the descent followed from `from` and
+/// checked against `footprint` ([`planners::hybrid::Hybrid::plan_with_footprint`]). See
+/// the module docs for why the repulsion does not use `grid`.
 fn plan_hybrid_leg(
     params: &toml::Table,
     grid: &OccupancyGrid,
@@ -1084,11 +1085,7 @@ fn plan_hybrid_leg(
     goal: Point,
     tolerance: Real,
 ) -> Result<Vec<Point>, PerformError> {
-    use planners::field::{
-        FieldLayer, GoalAttraction, LayeredField, ObstacleRepulsion, PathAttraction,
-    };
-    use planners::graph::{AStar, AStarParams};
-    use planners::hybrid::HybridParams;
+    use planners::hybrid::{Hybrid, HybridParams};
     let bad = |e: &dyn std::fmt::Display| PerformError::InvalidValue {
         name: "planner hybrid".into(),
         value: format!(
@@ -1100,59 +1097,19 @@ fn plan_hybrid_leg(
     let p: HybridParams = toml::Value::Table(params.clone())
         .try_into()
         .map_err(|e: toml::de::Error| bad(&e))?;
-    p.validate().map_err(|e| bad(&e))?;
-    let astar = AStar::new(AStarParams {
-        connection_distance: p.astar_connection_distance,
-        ..AStarParams::default()
-    })
-    .map_err(|e| bad(&e))?;
-    // A* starts from the nearest free cell of the configuration space when the vehicle is
-    // inside the buffer (the descent itself starts where the vehicle is).
-    let astar_start = if grid.point_free(from) {
-        from
-    } else {
-        nearest_free(grid, from).ok_or_else(|| PerformError::InvalidValue {
-            name: "plan start".into(),
-            value: format!("({:.2}, {:.2})", from.x, from.y),
-            reason: "no free cell near the vehicle".into(),
-        })?
+    let problem = Problem {
+        grid,
+        checker: None,
+        start: from,
+        goal,
+        goal_tolerance: tolerance.min(0.5 * grid.geometry().resolution()),
     };
-    let astar_plan = astar
-        .plan(&Problem {
-            grid,
-            checker: None,
-            start: astar_start,
-            goal,
-            goal_tolerance: 0.0,
-        })
+    let plan = Hybrid::new(p)
+        .and_then(|h| h.plan_with_footprint(&problem, footprint))
         .map_err(|e| bad(&e))?;
-    let mut waypoints = vec![from];
-    waypoints.extend(astar_plan.waypoints);
-    dedup(&mut waypoints);
-    let layers: Vec<Box<dyn FieldLayer>> = vec![
-        Box::new(GoalAttraction::new(goal, p.alpha).map_err(|e| bad(&e))?),
-        Box::new(
-            ObstacleRepulsion::new(footprint, p.beta, p.influence, p.repel_boundary)
-                .map_err(|e| bad(&e))?,
-        ),
-        Box::new(PathAttraction::new(&waypoints, p.k_a, p.waypoint_spacing).map_err(|e| bad(&e))?),
-    ];
-    let field = LayeredField::new(footprint, layers);
-    let streamline = p
-        .pfm()
-        .streamline(tolerance.min(0.5 * grid.geometry().resolution()));
-    let start = if footprint.point_free(from) {
-        from
-    } else {
-        nearest_free(footprint, from).unwrap_or(from)
-    };
-    let line = field.streamline(start, goal, &streamline, footprint);
-    if let Some(e) = line.error(goal, streamline.max_steps) {
-        return Err(bad(&e));
-    }
-    let mut path = Vec::with_capacity(line.points.len() + 1);
+    let mut path = Vec::with_capacity(plan.waypoints.len() + 1);
     path.push(from);
-    path.extend(line.points);
+    path.extend(plan.waypoints);
     dedup(&mut path);
     Ok(path)
 }
