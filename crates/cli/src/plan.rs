@@ -5,6 +5,9 @@
 //! - `.toml`: a map TOML (`grid::map`): shapes, buffer, vehicle radius, start and goal in
 //!   metres, and per-planner parameters in `[planners.NAME]` (`--param` overrides them).
 //!   Sampling planners and Theta*'s `line_of_sight=exact` get the exact shape checker.
+//!   When the map has a buffer, `hybrid` plans A* on the buffered grid but repels from,
+//!   and checks its descent against, the obstacles grown by the vehicle radius alone, as
+//!   `perform-cli run` does (`planners::hybrid::Hybrid::plan_with_footprint`).
 //! - `.map`: a Moving AI grid (1 m cells, south-west corner at the origin). `--start X,Y`
 //!   and `--goal X,Y` are **Moving AI cell coordinates**: `x` counts columns from the left,
 //!   `y` counts rows *down from the top*, as in `.map.scen` files. The plan's waypoints are
@@ -16,7 +19,8 @@ use crate::exit::{Failure, Outcome, bad_input, evaluation};
 use anyhow::{Context, anyhow};
 use clap::Args;
 use grid::svg::{PathStyle, SvgMap};
-use grid::{CollisionChecker, Map, Point, ShapeChecker, movingai, ros};
+use grid::{CellState, CollisionChecker, Map, OccupancyGrid, Point, ShapeChecker, movingai, ros};
+use planners::hybrid::{Hybrid, HybridParams};
 use planners::path::PathMetrics;
 use planners::{PlanError, Problem, registry};
 use std::collections::BTreeMap;
@@ -179,6 +183,40 @@ const DRAWS_EXPLORED: &[&str] = &[
 /// Planners whose recorded segments are a vector field, drawn as arrows.
 const FIELD_PLANNERS: &[&str] = &["pfm", "hybrid"];
 
+/// What the hybrid planner repels from on a map with a buffer: the obstacles grown by the
+/// vehicle radius alone, as a grid (the repulsion) and as an exact checker (the descent).
+struct HybridFootprint {
+    hybrid: Hybrid,
+    grid: OccupancyGrid,
+    checker: ShapeChecker,
+}
+
+/// The footprint for `--planner hybrid` on a shape map with a buffer; `None` otherwise
+/// (without a buffer the planning grid is the footprint).
+fn hybrid_footprint(
+    map: &Map,
+    planner: &str,
+    pairs: &[(&str, &str)],
+) -> anyhow::Result<Option<HybridFootprint>> {
+    if planner != "hybrid" || map.is_raster() || map.buffer() <= 0.0 {
+        return Ok(None);
+    }
+    let table = registry::entry(planner)?.table(pairs)?;
+    let params: HybridParams = toml::Value::Table(table).try_into()?;
+    let mut grid = OccupancyGrid::new(*map.geometry(), CellState::Free)?;
+    grid.rasterise(map.obstacles(), map.vehicle_radius())?;
+    let checker = ShapeChecker::new(
+        map.obstacles(),
+        map.vehicle_radius(),
+        map.geometry().bounds(),
+    )?;
+    Ok(Some(HybridFootprint {
+        hybrid: Hybrid::new(params)?,
+        grid,
+        checker,
+    }))
+}
+
 /// Exit code 1 for a search that ran and failed, 2 for input the planner rejects.
 fn plan_failure(e: PlanError) -> Failure {
     match e {
@@ -213,10 +251,21 @@ pub fn run(args: PlanArgs) -> Outcome {
         .map(|(k, v)| (k.as_str(), v.as_str()))
         .collect();
     let planner = registry::build(&args.planner, &pairs).map_err(bad_input)?;
+    let footprint = hybrid_footprint(map, &args.planner, &pairs).map_err(bad_input)?;
     let mut problem = Problem::new(map.grid(), start, goal);
     problem.goal_tolerance = args.goal_tolerance;
     problem.checker = loaded.checker.as_ref().map(|c| c as &dyn CollisionChecker);
-    let plan = planner.plan(&problem).map_err(|e| {
+    let planned = match &footprint {
+        Some(f) => f.hybrid.plan_with_footprint(
+            &Problem {
+                checker: Some(&f.checker),
+                ..problem
+            },
+            &f.grid,
+        ),
+        None => planner.plan(&problem),
+    };
+    let plan = planned.map_err(|e| {
         let mut failure = plan_failure(e);
         if let (Some(_), Failure::BadInput(err)) = (loaded.movingai_height, &mut failure) {
             let given = |p: Option<(f64, f64)>| {

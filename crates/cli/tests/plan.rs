@@ -312,3 +312,56 @@ fn ros_map_yaml_in_metres() {
     );
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+/// On a map with a buffer the hybrid repels from the obstacles grown by the vehicle radius
+/// alone, as `perform-cli run` does (the perform2 issue): on the Chapter 3 U (1 m buffer, a
+/// point vehicle) its descent passes closer to the true shapes than the single-grid
+/// planner's, whose range of influence starts at the buffer's edge (1.76 m against 2.06 m
+/// when written), and stays clear of them.
+#[test]
+fn hybrid_repels_from_the_footprint_not_the_buffer() {
+    let path = repo("fixtures/ch3-u-shape/map.toml");
+    let map = Map::load(&path).unwrap();
+    assert!(map.buffer() > 0.0);
+    let v = json(&plan(&[
+        path.to_str().unwrap(),
+        "--planner",
+        "hybrid",
+        "--json",
+    ]));
+    let cli = waypoints(&v);
+    assert_eq!(cli[0], map.start().unwrap());
+    assert_eq!(*cli.last().unwrap(), map.goal().unwrap());
+
+    let footprint = grid::ShapeChecker::new(
+        map.obstacles(),
+        map.vehicle_radius(),
+        map.geometry().bounds(),
+    )
+    .unwrap();
+    for w in cli.windows(2) {
+        assert!(footprint.segment_free(w[0], w[1]), "{:?}", w);
+    }
+    let params: Vec<(&str, &str)> = map
+        .planner_params("hybrid")
+        .unwrap()
+        .iter()
+        .map(|(k, v)| (k.as_str(), v.as_str()))
+        .collect();
+    let buffered = map.shape_checker().unwrap();
+    let mut problem = planners::Problem::new(map.grid(), map.start().unwrap(), map.goal().unwrap());
+    problem.checker = Some(&buffered);
+    let single = planners::registry::build("hybrid", &params)
+        .unwrap()
+        .plan(&problem)
+        .unwrap();
+    let (near_cli, near_single) = (
+        footprint.path_distance_to_obstacles(&cli),
+        footprint.path_distance_to_obstacles(&single.waypoints),
+    );
+    assert!(
+        near_cli < near_single - 0.2,
+        "footprint {near_cli} m vs buffered {near_single} m"
+    );
+    assert!(near_cli > 0.0);
+}
