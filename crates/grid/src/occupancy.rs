@@ -1,6 +1,6 @@
 //! Cell states and the occupancy grid.
 
-use crate::{Cell, GridError, GridGeometry};
+use crate::{Cell, GridError, GridGeometry, Point, Real};
 
 /// What is known about a cell.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
@@ -225,6 +225,44 @@ impl OccupancyGrid {
     pub fn count(&self, state: CellState) -> usize {
         self.states.iter().filter(|&&s| s == state).count()
     }
+
+    /// The centre of the free cell nearest to `p` (Euclidean), looking at most `max_rings`
+    /// cells out from `p`'s cell in each axis; `None` if there is none that close, or if `p`
+    /// is not finite. `p` may lie outside the grid. Ties go to the first cell found, scanning
+    /// rings outwards and each ring row by row from the south-west.
+    ///
+    /// Used to start a search when the vehicle sits inside an obstacle's buffer: the centres
+    /// on ring `r` (cells `r` steps away in Chebyshev distance) are at least `r - 1/2` cells
+    /// from `p`, so the scan stops once that bound passes the best distance found.
+    pub fn nearest_free(&self, p: Point, max_rings: u32) -> Option<Point> {
+        let g = &self.geometry;
+        let c = g.world_to_cell_unbounded(p)?;
+        let max_rings = i32::try_from(max_rings).unwrap_or(i32::MAX);
+        let mut best: Option<(Real, Point)> = None;
+        for r in 0..=max_rings {
+            let ring_floor = (Real::from(r) - 0.5) * g.resolution();
+            if best.is_some_and(|(d, _)| ring_floor > d) {
+                break;
+            }
+            for dy in -r..=r {
+                // Interior rows of the ring hold only its two side cells.
+                let step = if dy.abs() == r { 1 } else { (2 * r).max(1) };
+                let mut dx = -r;
+                while dx <= r {
+                    let cell = c.offset(dx, dy);
+                    if self.is_free(cell) {
+                        let q = g.cell_center(cell);
+                        let d = (q - p).norm();
+                        if best.is_none_or(|(b, _)| d < b) {
+                            best = Some((d, q));
+                        }
+                    }
+                    dx += step;
+                }
+            }
+        }
+        best.map(|(_, q)| q)
+    }
 }
 
 #[cfg(test)]
@@ -254,5 +292,68 @@ mod tests {
             })
         ));
         assert!(!g.is_free(Cell::new(-1, 0)));
+    }
+
+    /// Brute force over every free cell of the grid.
+    fn nearest_free_brute(g: &OccupancyGrid, p: Point) -> Option<Real> {
+        let geo = g.geometry();
+        (0..geo.height() as i32)
+            .flat_map(|y| (0..geo.width() as i32).map(move |x| Cell::new(x, y)))
+            .filter(|&c| g.is_free(c))
+            .map(|c| (geo.cell_center(c) - p).norm())
+            .min_by(Real::total_cmp)
+    }
+
+    #[test]
+    fn nearest_free_beats_a_ring_corner_with_the_next_ring_edge() {
+        // From the centre of cell (10, 10): the free cell (13, 13) on ring 3 is 4.24 away,
+        // (14, 10) on ring 4 is 4.0 away; the nearest is on the outer ring.
+        let geo = GridGeometry::new(Point::origin(), 1.0, 21, 21).unwrap();
+        let mut g = OccupancyGrid::new(geo, CellState::Occupied).unwrap();
+        g.set_state(Cell::new(13, 13), CellState::Free);
+        g.set_state(Cell::new(14, 10), CellState::Free);
+        let p = Point::new(10.5, 10.5);
+        assert_eq!(g.nearest_free(p, 20), Some(Point::new(14.5, 10.5)));
+        assert_eq!(g.nearest_free(p, 3), Some(Point::new(13.5, 13.5)));
+        assert_eq!(g.nearest_free(p, 2), None);
+        // A free own cell is its own answer; a point off the grid still finds the edge.
+        g.set_state(Cell::new(10, 10), CellState::Free);
+        assert_eq!(g.nearest_free(p, 0), Some(p));
+        assert_eq!(
+            g.nearest_free(Point::new(-3.2, 10.9), 20),
+            Some(Point::new(10.5, 10.5))
+        );
+        assert_eq!(g.nearest_free(Point::new(Real::NAN, 1.0), 20), None);
+    }
+
+    #[test]
+    fn nearest_free_matches_brute_force_on_random_grids() {
+        // A small xorshift keeps the test deterministic without a dev-dependency.
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        for _ in 0..200 {
+            let geo = GridGeometry::new(Point::new(-2.0, 3.0), 0.5, 17, 11).unwrap();
+            let mut g = OccupancyGrid::new(geo, CellState::Occupied).unwrap();
+            let free_share = next() % 40;
+            for i in 0..geo.len() {
+                if next() % 1000 < free_share {
+                    g.states_mut()[i] = CellState::Free;
+                }
+            }
+            let u = (next() % 10_000) as Real / 10_000.0;
+            let v = (next() % 10_000) as Real / 10_000.0;
+            let p = Point::new(-3.0 + 10.5 * u, 2.0 + 7.5 * v);
+            let got = g.nearest_free(p, 40).map(|q| (q - p).norm());
+            let want = nearest_free_brute(&g, p);
+            match (got, want) {
+                (Some(a), Some(b)) => assert!((a - b).abs() < 1e-12, "{p:?}: {a} vs {b}"),
+                (a, b) => assert_eq!(a, b, "{p:?}"),
+            }
+        }
     }
 }

@@ -1027,6 +1027,9 @@ fn dedup(path: &mut Vec<Point>) {
     path.dedup_by(|a, b| (*a - *b).norm() < 1e-9);
 }
 
+/// How far (in cells) a vehicle inside an obstacle's buffer looks for a free cell to plan from.
+const NEAREST_FREE_RINGS: u32 = 50;
+
 /// One leg, starting from the nearest free cell if the vehicle stands in a blocked one
 /// (detected late, or drifted into a buffer zone).
 fn plan_leg(
@@ -1039,11 +1042,12 @@ fn plan_leg(
     let start = if grid.point_free(from) {
         from
     } else {
-        nearest_free(grid, from).ok_or_else(|| PerformError::InvalidValue {
-            name: "plan start".into(),
-            value: format!("({:.2}, {:.2})", from.x, from.y),
-            reason: "no free cell near the vehicle".into(),
-        })?
+        grid.nearest_free(from, NEAREST_FREE_RINGS)
+            .ok_or_else(|| PerformError::InvalidValue {
+                name: "plan start".into(),
+                value: format!("({:.2}, {:.2})", from.x, from.y),
+                reason: "no free cell near the vehicle".into(),
+            })?
     };
     let problem = Problem {
         grid,
@@ -1112,33 +1116,6 @@ fn plan_hybrid_leg(
     path.extend(plan.waypoints);
     dedup(&mut path);
     Ok(path)
-}
-
-fn nearest_free(grid: &OccupancyGrid, p: Point) -> Option<Point> {
-    let g = grid.geometry();
-    let c = g.world_to_cell_unbounded(p)?;
-    let mut best: Option<(Real, Point)> = None;
-    for r in 1..=50i32 {
-        for dy in -r..=r {
-            for dx in -r..=r {
-                if dx.abs() != r && dy.abs() != r {
-                    continue;
-                }
-                let cell = c.offset(dx, dy);
-                if grid.state(cell) == Some(CellState::Free) {
-                    let q = g.cell_center(cell);
-                    let d = (q - p).norm();
-                    if best.is_none_or(|b| d < b.0) {
-                        best = Some((d, q));
-                    }
-                }
-            }
-        }
-        if best.is_some() {
-            break;
-        }
-    }
-    best.map(|b| b.1)
 }
 
 /// Line-of-sight tracking of a path that reports how far along it the vehicle is.

@@ -6,7 +6,7 @@ use crate::graph::{AStar, AStarParams};
 use crate::pfm::{PfmParams, check_gain, check_steps, descend};
 use crate::sampling::{check_endpoints, check_positive, checker_of};
 use crate::{Plan, PlanError, PlanStats, Planner, Problem};
-use grid::{CellState, CollisionChecker, OccupancyGrid, Point, Real};
+use grid::{CollisionChecker, OccupancyGrid, Point, Real};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -231,7 +231,9 @@ impl Hybrid {
         let start = if checker.point_free(problem.start) {
             problem.start
         } else {
-            nearest_free(footprint, problem.start).unwrap_or(problem.start)
+            footprint
+                .nearest_free(problem.start, NEAREST_FREE_RINGS)
+                .unwrap_or(problem.start)
         };
         let stats = PlanStats {
             expansions: built.astar.stats.expansions + built.field.forces().len() as u64,
@@ -275,11 +277,12 @@ impl Hybrid {
         // With a footprint grid the start may lie in the buffer: A* starts from the
         // nearest free cell and the path layer leads there from the start.
         let astar_start = match footprint {
-            Some(_) if !problem.grid.point_free(problem.start) => {
-                nearest_free(problem.grid, problem.start).ok_or(PlanError::StartBlocked {
+            Some(_) if !problem.grid.point_free(problem.start) => problem
+                .grid
+                .nearest_free(problem.start, NEAREST_FREE_RINGS)
+                .ok_or(PlanError::StartBlocked {
                     start: problem.start,
-                })?
-            }
+                })?,
             _ => problem.start,
         };
         let grid_problem = Problem {
@@ -315,38 +318,12 @@ impl Hybrid {
     }
 }
 
+/// How far (in cells) a start inside an obstacle's buffer looks for a free cell.
+const NEAREST_FREE_RINGS: u32 = 50;
+
 /// Drops points within a nanometre of the one before.
 fn dedup(path: &mut Vec<Point>) {
     path.dedup_by(|a, b| (*a - *b).norm() < 1e-9);
-}
-
-/// The centre of the free cell nearest to `p` on the smallest square ring of cells around
-/// `p`'s cell that has one, searching up to 50 cells out.
-fn nearest_free(grid: &OccupancyGrid, p: Point) -> Option<Point> {
-    let g = grid.geometry();
-    let c = g.world_to_cell_unbounded(p)?;
-    let mut best: Option<(Real, Point)> = None;
-    for r in 1..=50i32 {
-        for dy in -r..=r {
-            for dx in -r..=r {
-                if dx.abs() != r && dy.abs() != r {
-                    continue;
-                }
-                let cell = c.offset(dx, dy);
-                if grid.state(cell) == Some(CellState::Free) {
-                    let q = g.cell_center(cell);
-                    let d = (q - p).norm();
-                    if best.is_none_or(|b| d < b.0) {
-                        best = Some((d, q));
-                    }
-                }
-            }
-        }
-        if best.is_some() {
-            break;
-        }
-    }
-    best.map(|b| b.1)
 }
 
 impl Planner for Hybrid {
