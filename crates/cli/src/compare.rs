@@ -291,7 +291,14 @@ fn run_case(
         let planner = entry
             .build(&pairs)
             .with_context(|| format!("planner {name} on map {}", m.name))?;
-        let run = match planner.plan(&problem) {
+        // As `perform-cli plan` and `run`: on a buffered shape map the hybrid repels from
+        // the obstacles grown by the vehicle radius alone.
+        let footprint = crate::plan::hybrid_footprint(&m.map, name, &pairs)?;
+        let planned = match &footprint {
+            Some(f) => f.plan(&problem),
+            None => planner.plan(&problem),
+        };
+        let run = match planned {
             Ok(plan) => Run {
                 seed,
                 length: Some(plan.length),

@@ -22,7 +22,7 @@ use grid::svg::{PathStyle, SvgMap};
 use grid::{CellState, CollisionChecker, Map, OccupancyGrid, Point, ShapeChecker, movingai, ros};
 use planners::hybrid::{Hybrid, HybridParams};
 use planners::path::PathMetrics;
-use planners::{PlanError, Problem, registry};
+use planners::{Plan, PlanError, Problem, registry};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -185,15 +185,26 @@ const FIELD_PLANNERS: &[&str] = &["pfm", "hybrid"];
 
 /// What the hybrid planner repels from on a map with a buffer: the obstacles grown by the
 /// vehicle radius alone, as a grid (the repulsion) and as an exact checker (the descent).
-struct HybridFootprint {
+pub(crate) struct HybridFootprint {
     hybrid: Hybrid,
     grid: OccupancyGrid,
     checker: ShapeChecker,
 }
 
+impl HybridFootprint {
+    /// Plans `problem`, repelling from and checking against the footprint.
+    pub(crate) fn plan(&self, problem: &Problem<'_>) -> Result<Plan, PlanError> {
+        let problem = Problem {
+            checker: Some(&self.checker),
+            ..*problem
+        };
+        self.hybrid.plan_with_footprint(&problem, &self.grid)
+    }
+}
+
 /// The footprint for `--planner hybrid` on a shape map with a buffer; `None` otherwise
 /// (without a buffer the planning grid is the footprint).
-fn hybrid_footprint(
+pub(crate) fn hybrid_footprint(
     map: &Map,
     planner: &str,
     pairs: &[(&str, &str)],
@@ -256,13 +267,7 @@ pub fn run(args: PlanArgs) -> Outcome {
     problem.goal_tolerance = args.goal_tolerance;
     problem.checker = loaded.checker.as_ref().map(|c| c as &dyn CollisionChecker);
     let planned = match &footprint {
-        Some(f) => f.hybrid.plan_with_footprint(
-            &Problem {
-                checker: Some(&f.checker),
-                ..problem
-            },
-            &f.grid,
-        ),
+        Some(f) => f.plan(&problem),
         None => planner.plan(&problem),
     };
     let plan = planned.map_err(|e| {

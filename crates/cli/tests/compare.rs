@@ -316,3 +316,20 @@ fn chapter_3_study_pfm_fails_and_the_hybrid_succeeds_on_every_map() {
         );
     }
 }
+
+#[test]
+fn compare_and_plan_give_the_same_hybrid_path_on_a_buffered_map() {
+    // Both repel from the obstacles grown by the vehicle radius alone (not the 2 m buffer),
+    // as `run` does; the single-grid hybrid gives 61.80 m here instead.
+    let map = repo("fixtures/ch3-u-shape/map.toml");
+    let o = cli("plan", &[s(&map), "--planner", "hybrid", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let json: serde_json::Value = serde_json::from_str(stdout(&o).trim()).expect("JSON");
+    let length = json["length"].as_f64().expect("length");
+    assert!((length - 61.11).abs() < 0.01, "{length}");
+    let study = repo("fixtures/ch3-harbour/study.toml");
+    let o = cli("compare", &[s(&study)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let row = format!("| ch3 u-shape | PFM/A* | 1/1 | {length:.2} ± 0.00");
+    assert!(stdout(&o).contains(&row), "{row}\n{}", stdout(&o));
+}
