@@ -1808,6 +1808,25 @@ pub struct LogScore {
     pub score: ItemScore,
 }
 
+impl LogScore {
+    /// Scores `spec` (named `item`) on the metrics of its log window.
+    fn new(
+        item: &str,
+        spec: &ScoredItem,
+        window: &Metrics,
+        policy: crate::WeightPolicy,
+    ) -> Result<Self, PerformError> {
+        let (metrics, given) = item_metrics(window, spec, None);
+        let score = score_item(spec, &metrics, policy)?;
+        Ok(Self {
+            item: item.to_string(),
+            metrics,
+            given,
+            score,
+        })
+    }
+}
+
 /// The trajectory of a vehicle-sim log.
 ///
 /// # Errors
@@ -1964,14 +1983,7 @@ pub fn score_track(
             search,
             goal,
         )?;
-        let (metrics, given) = item_metrics(&m, &spec.item, None);
-        let score = score_item(&spec.item, &metrics, policy)?;
-        return Ok(LogScore {
-            item: item.to_string(),
-            metrics,
-            given,
-            score,
-        });
+        return LogScore::new(item, &spec.item, &m, policy);
     }
     if let Some(o) = scenario.objectives.iter().find(|o| o.item.name == item) {
         let mut lines = Vec::new();
@@ -2000,14 +2012,7 @@ pub fn score_track(
             None,
             None,
         )?;
-        let (metrics, given) = item_metrics(&m, &o.item, None);
-        let score = score_item(&o.item, &metrics, policy)?;
-        return Ok(LogScore {
-            item: item.to_string(),
-            metrics,
-            given,
-            score,
-        });
+        return LogScore::new(item, &o.item, &m, policy);
     }
     Err(PerformError::UnknownName {
         what: "task or objective",
