@@ -320,7 +320,9 @@ fn chapter_3_study_pfm_fails_and_the_hybrid_succeeds_on_every_map() {
 #[test]
 fn compare_and_plan_give_the_same_hybrid_path_on_a_buffered_map() {
     // Both repel from the obstacles grown by the vehicle radius alone (not the 2 m buffer),
-    // as `run` does; the single-grid hybrid gives 61.80 m here instead.
+    // as `run` does. The behaviour under test is that the two commands agree; 61.11 m is a
+    // recorded value (not derived independently) that pins the footprint variant, since the
+    // single-grid hybrid recorded 61.80 m here.
     let map = repo("fixtures/ch3-u-shape/map.toml");
     let o = cli("plan", &[s(&map), "--planner", "hybrid", "--json"]);
     assert!(o.status.success(), "{}", stderr(&o));
