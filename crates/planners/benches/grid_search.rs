@@ -10,7 +10,8 @@
 //! selects groups). `PERFORM_BENCH_ONLY=astar` (or `pathfinding`, `jps`, ...) runs just
 //! that planner once over every query, prints expansions per map and exits: a short,
 //! repeatable workload for `valgrind --tool=callgrind` or `perf record`;
-//! `PERFORM_BENCH_MAP=arena2` narrows it to one map.
+//! `PERFORM_BENCH_MAP=arena2` narrows it to one map and `PERFORM_BENCH_REPEAT=5` runs each
+//! query that many times (our planners only).
 #![allow(clippy::print_stdout, clippy::print_stderr, missing_docs)]
 
 use criterion::{BenchmarkId, Criterion};
@@ -322,7 +323,11 @@ fn profile_only(benches: &[Bench], planner: &str) {
                 .find(|(name, _)| *name == planner)
                 .unwrap_or_else(|| panic!("unknown planner {planner}"));
             let mut ctx = SearchContext::new();
-            for q in &b.queries {
+            let repeat: usize = std::env::var("PERFORM_BENCH_REPEAT")
+                .ok()
+                .and_then(|r| r.parse().ok())
+                .unwrap_or(1);
+            for q in b.queries.iter().cycle().take(b.queries.len() * repeat) {
                 let path = search.search(&b.search, &mut ctx, q.start, q.goal).unwrap();
                 expansions += path.expansions;
                 // FNV-1a over the cells: a change of tie-breaking shows as a new digest.
