@@ -5,8 +5,8 @@ use super::query::{
     CellPath, Found, GridSearch, Output, budget_error, endpoints, finish, plan_world, reconstruct,
 };
 use super::space::{
-    CornerRule, DIAGONAL_UNIT, DIRS, NONE, Node, ORTHOGONAL_MASK, SearchContext, SearchGrid, UNIT,
-    UNIT_F, cost_factor, move_cost,
+    CornerRule, DIAGONAL_UNIT, DIRS, NONE, Node, ORTHOGONAL_MASK, PackedNode, SearchContext,
+    SearchGrid, UNIT, UNIT_F, cost_factor, move_cost,
 };
 use crate::{Plan, PlanError, Planner, Problem};
 use grid::{Cell, GridGeometry, Point, Real, Vector};
@@ -209,8 +209,8 @@ impl AStarParams {
 /// A* search on the grid's cells (Hart, Nilsson and Raphael 1968).
 ///
 /// Optimal for an admissible heuristic (the default [`Heuristic::Auto`] is). Ties on
-/// `f = g + h` go to the smaller `h`, then to the earlier insertion, so results are
-/// reproducible. Costs are fixed-point (see [`UNIT`]), so the returned path is optimal to
+/// `f = g + h` go to the smaller `h`, then to the cell earlier in row-major order from
+/// the south-west corner, so results are reproducible. Costs are fixed-point (see [`UNIT`]), so the returned path is optimal to
 /// within `2^-20` cell per move; its reported length is exact.
 ///
 /// ```
@@ -690,6 +690,9 @@ fn run(
     h: impl Fn(u32, u32) -> u64,
 ) -> Result<Found, PlanError> {
     match (&moves.general, config.cost_scale > 0.0) {
+        (None, false) if goal != NONE => {
+            packed_loop(grid, ctx, start, goal, moves.dir_mask, config, h)
+        }
         (None, false) => unit_loop::<_, false>(grid, ctx, start, goal, moves.dir_mask, config, h),
         (None, true) => unit_loop::<_, true>(grid, ctx, start, goal, moves.dir_mask, config, h),
         (Some(general), _) => general_loop(grid, ctx, start, goal, general, config, h),
@@ -828,6 +831,88 @@ fn unit_loop<H: Fn(u32, u32) -> u64, const COSTS: bool>(
             explored: expansions,
         })
     }
+}
+
+/// [`unit_loop`] without a cost layer and with a goal, on [`PackedNode`]s: the same
+/// pops in the same order (so the same path and counts), with half the node memory
+/// (the searches the Moving AI benchmarks time).
+fn packed_loop<H: Fn(u32, u32) -> u64>(
+    grid: &SearchGrid,
+    ctx: &mut SearchContext,
+    start: u32,
+    goal: u32,
+    dir_mask: u8,
+    config: &CoreConfig,
+    h: H,
+) -> Result<Found, PlanError> {
+    let masks = grid.masks(config.rule);
+    let offsets = grid.offsets();
+    let generation = ctx.begin_packed(grid.padded_len());
+    let closed = generation + 1;
+    let (gx, gy) = grid.coords(goal);
+    let (sx, sy) = grid.coords(start);
+    let h0 = h(sx.abs_diff(gx), sy.abs_diff(gy));
+    ctx.packed[start as usize] = PackedNode::pack(0, 0, generation);
+    ctx.push(h0, h0, start);
+    let parent = |n: u32, word: u64| (n as isize - offsets[PackedNode::direction(word)]) as u32;
+    let mut explored = config.record.then(Vec::new);
+    let (mut expansions, mut iterations) = (0u64, 0u64);
+    while let Some(n) = ctx.pop() {
+        iterations += 1;
+        let word = ctx.packed[n as usize];
+        if PackedNode::stamp(word) == closed {
+            continue;
+        }
+        ctx.packed[n as usize] = PackedNode::with_stamp(word, closed);
+        expansions += 1;
+        if let Some(e) = explored.as_mut()
+            && n != start
+        {
+            e.push((parent(n, word), n));
+        }
+        if n == goal {
+            let mut path = vec![goal];
+            let mut c = goal;
+            while c != start {
+                c = parent(c, ctx.packed[c as usize]);
+                path.push(c);
+            }
+            path.reverse();
+            return Ok(Found {
+                path,
+                expansions,
+                iterations,
+                explored,
+            });
+        }
+        if config.budget > 0 && expansions >= config.budget {
+            return Err(budget_error(config.budget));
+        }
+        let g0 = PackedNode::g(word);
+        let (x, y) = grid.coords(n);
+        let mut bits = masks[n as usize] & dir_mask;
+        while bits != 0 {
+            let d = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            let m = (n as isize + offsets[d]) as u32;
+            let next = ctx.packed[m as usize];
+            // g stays below 2^53 (see `PackedNode`): neither the sum nor the packing
+            // overflows.
+            let g = g0 + STEP[d];
+            // As in `unit_loop`: unseen, or cheaper than the best known (reopening a
+            // closed node only under an inconsistent heuristic).
+            if (PackedNode::stamp(next) < generation) | (g < PackedNode::g(next)) {
+                ctx.packed[m as usize] = PackedNode::pack(g, d, generation);
+                let (dx, dy) = DIRS[d];
+                let hm = h((x + dx).abs_diff(gx), (y + dy).abs_diff(gy));
+                // A large heuristic weight can push h to u64::MAX.
+                ctx.push(g.saturating_add(hm), hm, m);
+            }
+        }
+    }
+    Err(PlanError::NoPath {
+        explored: expansions,
+    })
 }
 
 /// The A* loop for a connection distance: every move of `moves` whose segment is free.
@@ -974,5 +1059,104 @@ mod tests {
             with_heuristic!(Heuristic::Manhattan, 2.0, |f| f(1, 1)),
             4 * UNIT
         );
+    }
+
+    /// Runs the packed and the general-node loop on the same query.
+    fn both_loops(
+        grid: &SearchGrid,
+        start: u32,
+        goal: u32,
+        connectivity: Connectivity,
+        heuristic: Heuristic,
+        weight: Real,
+        rule: CornerRule,
+    ) -> [Result<Found, PlanError>; 2] {
+        let dir_mask = MoveSet::new(grid, connectivity, 0.0).dir_mask;
+        let config = CoreConfig {
+            rule,
+            cost_scale: 0.0,
+            budget: 0,
+            record: true,
+        };
+        let mut ctx = SearchContext::new();
+        let packed = with_heuristic!(heuristic, weight, |h| packed_loop(
+            grid, &mut ctx, start, goal, dir_mask, &config, h
+        ));
+        let general = with_heuristic!(heuristic, weight, |h| unit_loop::<_, false>(
+            grid, &mut ctx, start, goal, dir_mask, &config, h
+        ));
+        [packed, general]
+    }
+
+    /// Path, expansions, iterations and explored edges of a search, or its error.
+    type Summary = Result<(Vec<u32>, u64, u64, Vec<(u32, u32)>), String>;
+
+    fn summary(r: &Result<Found, PlanError>) -> Summary {
+        r.as_ref()
+            .map(|f| {
+                (
+                    f.path.clone(),
+                    f.expansions,
+                    f.iterations,
+                    f.explored.clone().unwrap_or_default(),
+                )
+            })
+            .map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn a_huge_heuristic_weight_saturates_instead_of_overflowing() {
+        let grid = search_grid("....\n.##.\n....");
+        let (s, g) = endpoints(&grid, Cell::new(0, 0), Cell::new(3, 2)).unwrap();
+        for weight in [1e300, Real::INFINITY] {
+            let [packed, general] = both_loops(
+                &grid,
+                s,
+                g,
+                Connectivity::Eight,
+                Heuristic::Octile,
+                weight,
+                CornerRule::Strict,
+            );
+            assert_eq!(summary(&packed), summary(&general));
+            assert_eq!(packed.unwrap().path.last(), Some(&g));
+        }
+    }
+
+    proptest::proptest! {
+        /// The packed loop is the general-node loop with another node layout: the same
+        /// pops, path, counts and explored edges, for every heuristic and weight
+        /// (inconsistent ones reopen closed nodes), move set and corner rule.
+        #[test]
+        fn packed_loop_matches_the_general_node_loop(
+            cells in proptest::collection::vec(proptest::bool::weighted(0.3), 12 * 9),
+            ends in (0usize..12 * 9, 0usize..12 * 9),
+            four in proptest::bool::ANY,
+            cutting in proptest::bool::ANY,
+            heuristic in proptest::sample::select(vec![
+                Heuristic::Octile,
+                Heuristic::Euclidean,
+                Heuristic::Manhattan,
+                Heuristic::Chebyshev,
+                Heuristic::Zero,
+            ]),
+            weight in proptest::sample::select(vec![1.0, 0.5, 1.7, 4.0]),
+        ) {
+            let art: String = cells
+                .chunks(12)
+                .map(|row| row.iter().map(|&b| if b { '#' } else { '.' }).collect::<String>())
+                .collect::<Vec<_>>()
+                .join("\n");
+            let grid = search_grid(&art);
+            let cell = |i: usize| Cell::new((i % 12) as i32, (i / 12) as i32);
+            let Ok((s, g)) = endpoints(&grid, cell(ends.0), cell(ends.1)) else {
+                return Ok(());
+            };
+            let connectivity = if four { Connectivity::Four } else { Connectivity::Eight };
+            let rule = CornerRule::from_corner_cutting(cutting);
+            let [packed, general] =
+                both_loops(&grid, s, g, connectivity, heuristic, weight, rule);
+            proptest::prop_assert_eq!(summary(&packed), summary(&general));
+        }
     }
 }

@@ -392,27 +392,81 @@ pub(crate) struct Node {
     pub stamp: u32,
 }
 
-/// Bits of the insertion counter in an open-list key.
-const COUNTER_BITS: u32 = 36;
+/// A search node packed into a `u64`: `g << 11 | direction << 8 | stamp`, where
+/// `direction` is the index in [`DIRS`] of the move from the parent (meaningless at the
+/// start) and `stamp` an 8-bit generation as in [`Node::stamp`]. Half the memory of a
+/// [`Node`], and one word per neighbour test.
+///
+/// 53 bits of `g` hold any path of a [`SearchGrid`]: padded indices are `u32`, so a
+/// simple path has fewer than 2^32 moves of at most [`DIAGONAL_UNIT`] < 2^21 units.
+pub(crate) struct PackedNode;
+
+impl PackedNode {
+    const STAMP_MASK: u64 = 0xFF;
+    const G_SHIFT: u32 = 11;
+
+    #[inline]
+    pub fn pack(g: u64, direction: usize, stamp: u8) -> u64 {
+        (g << Self::G_SHIFT) | ((direction as u64) << 8) | stamp as u64
+    }
+
+    #[inline]
+    pub fn g(word: u64) -> u64 {
+        word >> Self::G_SHIFT
+    }
+
+    #[inline]
+    pub fn direction(word: u64) -> usize {
+        ((word >> 8) & 7) as usize
+    }
+
+    #[inline]
+    pub fn stamp(word: u64) -> u8 {
+        (word & Self::STAMP_MASK) as u8
+    }
+
+    #[inline]
+    pub fn with_stamp(word: u64, stamp: u8) -> u64 {
+        (word & !Self::STAMP_MASK) | stamp as u64
+    }
+}
+
+/// Bits of the node index in an open-list key.
+const NODE_BITS: u32 = 32;
 /// Bits of the quantised heuristic in an open-list key.
-const H_BITS: u32 = 64 - COUNTER_BITS;
+const H_BITS: u32 = 64 - NODE_BITS;
 /// Heuristic quantisation: `h >> H_SHIFT` is `h` in units of 2^-8 cell.
 const H_SHIFT: u32 = 12;
+/// A calendar slot spans `2^SLOT_SHIFT` cost units of `f` (1/32 cell).
+const SLOT_SHIFT: u32 = 15;
+/// Slots in the calendar ring: `f` up to 8 cells above the level's (wider windows
+/// measured slower: more ring buffers to keep in cache).
+const RING_SLOTS: usize = 256;
+const RING_WORDS: usize = RING_SLOTS / 64;
 
-/// A min-priority queue of packed `u128` keys `f (64 bits) | h (28 bits) | insertion
-/// counter (36 bits)`, with an insertion log that maps each counter to its node. Keys are
-/// unique (the counter) and pop smallest first, exactly as from one binary heap.
+/// The calendar slot of `f`.
+#[inline]
+fn slot_of(f: u64) -> u64 {
+    f >> SLOT_SHIFT
+}
+
+/// A min-priority queue of packed `u128` keys `f (64 bits) | h (32 bits) | node (32
+/// bits)`: ties on `f` go to the smaller `h`, then to the smaller node index, so the
+/// order is fixed by the keys alone (no insertion counter, no log from counters to
+/// nodes). Keys pop smallest first, exactly as from one binary heap.
 ///
 /// The layout follows how A* uses the queue. Under a consistent heuristic `f` never
-/// decreases from a node to its children, so `f` is keyed by a radix heap (Ahuja,
-/// Mehlhorn, Orlin and Tarjan 1990): a push is an append to the bucket named by the
-/// highest bit in which `f` differs from the current level's, and each entry moves between
-/// buckets only a few times. Entries of the current (smallest) `f` form the *level*,
-/// ordered by the low 64 bits `h | counter`. There the order runs the other way: a child
+/// decreases from a node to its children and grows in small steps, so keys are filed by
+/// `f` in a calendar (Brown 1988): a ring of slots, each `2^SLOT_SHIFT` units of `f` wide,
+/// into which a push is one append, and which pops walk in order. Keys too far ahead for
+/// the ring wait in a binary heap ("far") and join the ring as it advances. The slot being
+/// served is the *current* slot; the keys of its smallest `f` form the *level*, ordered by
+/// the low 64 bits `h | node`, and the rest of the slot waits unordered ("residual",
+/// with its smallest `f` tracked). Within the level the order runs the other way: a child
 /// on the same level has a smaller `h` than its parent, so it is smaller than every entry
 /// left in the level. The level is therefore a stack sorted with its minimum on top, where
 /// such pushes are O(1), plus a binary heap ("spill") for the keys that are not the new
-/// minimum (plain Dijkstra, whose equal `h` makes insertion order decide). Keys with `f`
+/// minimum (plain Dijkstra, whose equal `h` makes the node index decide). Keys with `f`
 /// below the level (an inconsistent heuristic, Theta*'s any-angle parents) go to a binary
 /// heap of full keys ("below"), and a pop takes the smaller minimum, so any push order is
 /// served correctly. In front of all this sits one "hot" key, the smallest pushed since the
@@ -422,22 +476,29 @@ const H_SHIFT: u32 = 12;
 struct OpenList {
     /// The smallest key pushed since the last pop, kept out of the structure: in
     /// corridors the child just pushed is usually popped next, and then needs neither a
-    /// bucket nor a level.
+    /// slot nor a level.
     hot: Option<u128>,
-    /// `f` of the level. Radix entries have a larger `f`; `below` entries a smaller one.
+    /// `f` of the level; its slot is the current slot.
     level_f: u64,
-    /// Level keys `h | counter`, sorted with the minimum last.
+    /// Level keys `h | node`, sorted with the minimum last.
     stack: Vec<u64>,
     /// Level keys pushed when they were not below the stack's minimum.
     spill: BinaryHeap<Reverse<u64>>,
-    /// `buckets[b]` holds the radix entries `(f, h | counter)` whose `f` has bit `b` as
-    /// its highest bit differing from `level_f`.
-    buckets: Vec<Vec<(u64, u64)>>,
-    /// Bit `b` is set when `buckets[b]` is non-empty.
-    occupied: u64,
+    /// Keys `(f, h | node)` of the current slot with `f > level_f`, unordered.
+    residual: Vec<(u64, u64)>,
+    /// The smallest `f` in `residual` (`u64::MAX` when it is empty).
+    residual_min: u64,
+    /// `ring[s % RING_SLOTS]` holds the keys `(f, h | node)` of slot `s`, unordered,
+    /// for every slot `s` after the current one and before it + `RING_SLOTS`.
+    ring: Vec<Vec<(u64, u64)>>,
+    /// Bit `i % 64` of word `i / 64` is set when `ring[i]` is non-empty.
+    occupied: [u64; RING_WORDS],
+    /// Keys in the ring.
+    ring_len: usize,
+    /// Full keys of slots at or beyond the current one + `RING_SLOTS`.
+    far: BinaryHeap<Reverse<u128>>,
     /// Full keys with `f < level_f`.
     below: BinaryHeap<Reverse<u128>>,
-    log: Vec<u32>,
 }
 
 impl Default for OpenList {
@@ -447,28 +508,36 @@ impl Default for OpenList {
             level_f: 0,
             stack: Vec::new(),
             spill: BinaryHeap::new(),
-            buckets: (0..64).map(|_| Vec::new()).collect(),
-            occupied: 0,
+            residual: Vec::new(),
+            residual_min: u64::MAX,
+            ring: (0..RING_SLOTS).map(|_| Vec::new()).collect(),
+            occupied: [0; RING_WORDS],
+            ring_len: 0,
+            far: BinaryHeap::new(),
             below: BinaryHeap::new(),
-            log: Vec::new(),
         }
     }
 }
 
 impl OpenList {
     fn clear(&mut self) {
-        let mut occupied = self.occupied;
-        while occupied != 0 {
-            self.buckets[occupied.trailing_zeros() as usize].clear();
-            occupied &= occupied - 1;
+        for (w, word) in self.occupied.iter_mut().enumerate() {
+            let mut bits = *word;
+            while bits != 0 {
+                self.ring[w * 64 + bits.trailing_zeros() as usize].clear();
+                bits &= bits - 1;
+            }
+            *word = 0;
         }
-        self.occupied = 0;
+        self.ring_len = 0;
         self.hot = None;
         self.level_f = 0;
         self.stack.clear();
         self.spill.clear();
+        self.residual.clear();
+        self.residual_min = u64::MAX;
+        self.far.clear();
         self.below.clear();
-        self.log.clear();
     }
 
     #[inline]
@@ -484,23 +553,45 @@ impl OpenList {
         }
     }
 
-    /// Appends a radix entry with `f > level_f` to its bucket.
+    /// Files a key of a later slot within the ring's window.
     #[inline]
-    fn bucket_push(&mut self, f: u64, low: u64) {
-        let b = 63 - (f ^ self.level_f).leading_zeros() as usize;
-        self.buckets[b].push((f, low));
-        self.occupied |= 1 << b;
+    fn ring_push(&mut self, slot: u64, f: u64, low: u64) {
+        let i = (slot % RING_SLOTS as u64) as usize;
+        self.ring[i].push((f, low));
+        self.occupied[i / 64] |= 1 << (i % 64);
+        self.ring_len += 1;
+    }
+
+    /// The first non-empty ring slot after the current one.
+    #[inline]
+    fn next_ring_slot(&self) -> Option<u64> {
+        if self.ring_len == 0 {
+            return None;
+        }
+        let current = slot_of(self.level_f);
+        let start = ((current + 1) % RING_SLOTS as u64) as usize;
+        let mut w = start / 64;
+        let mut bits = self.occupied[w] & (!0u64 << (start % 64));
+        // One more word than the ring: the last visit to the first word finds the slots
+        // before `start`, which are the farthest ahead.
+        for _ in 0..=RING_WORDS {
+            if bits != 0 {
+                let i = w * 64 + bits.trailing_zeros() as usize;
+                let ahead = (i + RING_SLOTS - start) % RING_SLOTS;
+                return Some(current + 1 + ahead as u64);
+            }
+            w = (w + 1) % RING_WORDS;
+            bits = self.occupied[w];
+        }
+        None
     }
 
     #[inline]
     fn push(&mut self, f: u64, h: u64, node: u32) {
-        let counter = self.log.len() as u64;
-        debug_assert!(counter < 1 << COUNTER_BITS, "insertion counter overflow");
-        // h at 1/256-cell resolution; beyond 2^20 cells of remaining distance ties fall
-        // through to insertion order, still deterministic.
+        // h at 1/256-cell resolution; beyond 2^24 cells of remaining distance ties fall
+        // through to the node index, still deterministic.
         let h_key = (h >> H_SHIFT).min((1 << H_BITS) - 1);
-        let low = (h_key << COUNTER_BITS) | counter;
-        self.log.push(node);
+        let low = (h_key << NODE_BITS) | node as u64;
         let key = ((f as u128) << 64) | low as u128;
         match self.hot {
             None => self.hot = Some(key),
@@ -512,53 +603,102 @@ impl OpenList {
         }
     }
 
-    /// Queues `key` in the level, the radix buckets or `below`.
+    /// Whether nothing is queued at or above the level.
+    #[inline]
+    fn nothing_above(&self) -> bool {
+        self.level_is_empty()
+            && self.residual.is_empty()
+            && self.ring_len == 0
+            && self.far.is_empty()
+    }
+
+    /// Queues `key` in the level, the residual, the ring, `far` or `below`.
     #[inline]
     fn insert(&mut self, key: u128) {
         let (f, low) = ((key >> 64) as u64, key as u64);
         if f == self.level_f {
             self.level_push(low);
         } else if f > self.level_f {
-            self.bucket_push(f, low);
-        } else if self.occupied == 0 && self.level_is_empty() {
+            let (slot, current) = (slot_of(f), slot_of(self.level_f));
+            if slot == current {
+                self.residual.push((f, low));
+                self.residual_min = self.residual_min.min(f);
+            } else if slot - current < RING_SLOTS as u64 {
+                self.ring_push(slot, f, low);
+            } else {
+                self.far.push(Reverse(key));
+            }
+        } else if self.nothing_above() {
             // Lowering the level is safe while nothing is queued above it.
             self.level_f = f;
             self.level_push(low);
         } else {
-            self.below.push(Reverse(((f as u128) << 64) | low as u128));
+            self.below.push(Reverse(key));
         }
     }
 
-    /// Refills an empty level from the lowest radix bucket; returns whether the level is
-    /// non-empty.
+    /// Refills an empty level from the residual, or else from the next non-empty slot;
+    /// returns whether the level is non-empty.
     #[inline]
     fn settle(&mut self) -> bool {
         if !self.level_is_empty() {
             return true;
         }
-        if self.occupied == 0 {
-            return false;
+        if self.residual.is_empty() {
+            // Every far key is beyond the ring's window, so the ring, when it holds
+            // anything, holds the next slot.
+            let next_ring = self.next_ring_slot();
+            let slot = match (next_ring, self.far.peek()) {
+                (Some(r), _) => r,
+                (None, Some(k)) => slot_of((k.0 >> 64) as u64),
+                (None, None) => return false,
+            };
+            if next_ring.is_some() {
+                let i = (slot % RING_SLOTS as u64) as usize;
+                // The residual is empty: trade it for the slot's keys, keeping both buffers.
+                std::mem::swap(&mut self.residual, &mut self.ring[i]);
+                self.occupied[i / 64] &= !(1 << (i % 64));
+                self.ring_len -= self.residual.len();
+            }
+            // Move the level into the slot (its exact f is set below) and let far keys
+            // that now fall inside the window join the ring.
+            self.level_f = slot << SLOT_SHIFT;
+            while let Some(&Reverse(key)) = self.far.peek() {
+                let f = (key >> 64) as u64;
+                let s = slot_of(f);
+                if s - slot >= RING_SLOTS as u64 {
+                    break;
+                }
+                self.far.pop();
+                if s == slot {
+                    self.residual.push((f, key as u64));
+                } else {
+                    self.ring_push(s, f, key as u64);
+                }
+            }
+            self.residual_min = self
+                .residual
+                .iter()
+                .map(|e| e.0)
+                .min()
+                .expect("cannot fail: the slot is non-empty");
         }
-        // The lowest non-empty bucket holds the smallest f; once it is the level's, every
-        // other entry of the bucket differs from it only below bit `b` and moves down.
-        let b = self.occupied.trailing_zeros() as usize;
-        self.occupied &= !(1 << b);
-        let mut entries = std::mem::take(&mut self.buckets[b]);
-        let f = entries
-            .iter()
-            .map(|e| e.0)
-            .min()
-            .expect("cannot fail: the bucket is occupied");
+        // The level is the residual's smallest f; the rest stays, with its new minimum.
+        let f = self.residual_min;
         self.level_f = f;
-        for &(ef, low) in &entries {
+        let mut rest_min = u64::MAX;
+        let mut i = 0;
+        while i < self.residual.len() {
+            let (ef, low) = self.residual[i];
             if ef == f {
                 self.stack.push(low);
+                self.residual.swap_remove(i);
             } else {
-                self.bucket_push(ef, low);
+                rest_min = rest_min.min(ef);
+                i += 1;
             }
         }
-        entries.clear();
-        self.buckets[b] = entries;
+        self.residual_min = rest_min;
         sort_descending(&mut self.stack);
         true
     }
@@ -572,9 +712,9 @@ impl OpenList {
         }
     }
 
-    /// Whether `key` is smaller than every key in the level, the buckets and `below`,
-    /// decided without settling: a key in bucket `b` has `f` at least `level_f` with bit
-    /// `b` set and the bits below it cleared.
+    /// Whether `key` is smaller than every key in the level, the residual, the ring, `far`
+    /// and `below`, decided without settling: residual keys have a larger `f` than the
+    /// level's, and ring and far keys are in later slots.
     #[inline]
     fn below_the_rest(&self, key: u128) -> bool {
         if self.below.peek().is_some_and(|b| b.0 < key) {
@@ -583,12 +723,18 @@ impl OpenList {
         if let Some(low) = self.level_min() {
             return key < (((self.level_f as u128) << 64) | low as u128);
         }
-        if self.occupied == 0 {
+        let f = (key >> 64) as u64;
+        if !self.residual.is_empty() {
+            return f < self.residual_min;
+        }
+        let slot = slot_of(f);
+        if slot <= slot_of(self.level_f) {
             return true;
         }
-        let b = self.occupied.trailing_zeros();
-        let bound = ((self.level_f >> b) | 1) << b;
-        ((key >> 64) as u64) < bound
+        if let Some(next) = self.next_ring_slot() {
+            return slot < next;
+        }
+        self.far.peek().is_none_or(|k| key < k.0)
     }
 
     #[inline]
@@ -650,13 +796,13 @@ impl OpenList {
 
     #[inline]
     fn node(&self, key: u128) -> u32 {
-        self.log[(key & ((1 << COUNTER_BITS) - 1)) as usize]
+        key as u32
     }
 }
 
 /// Sorts `keys` with the largest first. A level is short (about ten entries on the Moving
-/// AI maps) and arrives nearly in order (later pushes have smaller `h`), which insertion
-/// sort finishes in about one comparison per key; long levels take the library sort.
+/// AI maps), which insertion sort finishes in a few comparisons per key; long levels take
+/// the library sort.
 fn sort_descending(keys: &mut [u64]) {
     if keys.len() > 32 {
         keys.sort_unstable_by(|a, b| b.cmp(a));
@@ -680,8 +826,11 @@ fn sort_descending(keys: &mut [u64]) {
 #[derive(Debug, Default)]
 pub struct SearchContext {
     pub(crate) nodes: Vec<Node>,
+    /// The nodes of a uniform-cost one-cell search, one word each (see [`PackedNode`]).
+    pub(crate) packed: Vec<u64>,
     open: OpenList,
     generation: u32,
+    packed_generation: u8,
 }
 
 impl SearchContext {
@@ -708,7 +857,25 @@ impl SearchContext {
         self.generation
     }
 
-    /// Queues `node` with priority `(f, h, insertion order)`, smallest first.
+    /// Starts a new search over `len` packed nodes and returns its generation: a node is
+    /// seen in this search when its [`PackedNode::stamp`] equals it, closed when it equals
+    /// the generation + 1. Stamps have 8 bits, so every 127th search clears the array.
+    pub(crate) fn begin_packed(&mut self, len: usize) -> u8 {
+        if self.packed.len() != len {
+            self.packed.clear();
+            self.packed.resize(len, 0);
+            self.packed_generation = 0;
+        }
+        if self.packed_generation >= u8::MAX - 2 {
+            self.packed.fill(0);
+            self.packed_generation = 0;
+        }
+        self.packed_generation += 2;
+        self.open.clear();
+        self.packed_generation
+    }
+
+    /// Queues `node` with priority `(f, h, node)`, smallest first.
     #[inline]
     pub(crate) fn push(&mut self, f: u64, h: u64, node: u32) {
         self.open.push(f, h, node);
@@ -855,13 +1022,13 @@ mod tests {
     }
 
     #[test]
-    fn heap_orders_by_f_then_h_then_insertion() {
+    fn heap_orders_by_f_then_h_then_node() {
         let mut ctx = SearchContext::new();
         ctx.begin(1);
         ctx.push(10, 5 << 12, 1);
-        ctx.push(10, 3 << 12, 2);
-        ctx.push(9, 100 << 12, 3);
         ctx.push(10, 3 << 12, 4);
+        ctx.push(9, 100 << 12, 3);
+        ctx.push(10, 3 << 12, 2);
         assert_eq!(ctx.pop(), Some(3));
         assert_eq!(ctx.pop(), Some(2));
         assert_eq!(ctx.pop(), Some(4));
@@ -878,7 +1045,7 @@ mod tests {
         let mut model: Vec<u128> = Vec::new();
         let mut x = 0x2545_f491_4f6c_dd1du64;
         let mut floor = 0u64;
-        for step in 0..20_000 {
+        for _ in 0..20_000 {
             x ^= x << 13;
             x ^= x >> 7;
             x ^= x << 17;
@@ -889,10 +1056,12 @@ mod tests {
                     x % f_range
                 };
                 let h = ((x >> 8) % 7) << H_SHIFT;
-                let counter = open.log.len() as u128;
-                open.push(f, h, step);
+                // Few distinct nodes, in no particular order: ties on (f, h) are decided
+                // by the node, and equal keys occur.
+                let node = ((x >> 32) % 5_000) as u32;
+                open.push(f, h, node);
                 model.push(
-                    ((f as u128) << 64) | (((h >> H_SHIFT) as u128) << COUNTER_BITS) | counter,
+                    ((f as u128) << 64) | (((h >> H_SHIFT) as u128) << NODE_BITS) | node as u128,
                 );
             } else {
                 model.sort_unstable();
@@ -902,10 +1071,7 @@ mod tests {
                 }
                 let key = open.pop().unwrap();
                 assert_eq!(key, expected);
-                assert_eq!(
-                    open.log[(key & ((1 << COUNTER_BITS) - 1)) as usize],
-                    open.node(key)
-                );
+                assert_eq!(open.node(key), key as u32);
                 floor = (key >> 64) as u64;
             }
         }
@@ -922,5 +1088,8 @@ mod tests {
         check_open_list(false, 1 << 40);
         check_open_list(true, 3);
         check_open_list(true, 3_000_000);
+        // Wide f ranges: entries start in high buckets and move down many times.
+        check_open_list(true, 1 << 29);
+        check_open_list(true, 1 << 34);
     }
 }
