@@ -1038,8 +1038,9 @@ mod tests {
 
     /// Drives an open list with a deterministic pseudo-random sequence of pushes, peeks
     /// and pops and checks every pop against a sorted model. `monotone` draws each `f`
-    /// at or above the last popped one, as A* with a consistent heuristic does (the radix
-    /// buckets and the level); otherwise `f` is arbitrary (the `below` heap too).
+    /// at or above the last popped one, as A* with a consistent heuristic does (the level,
+    /// the residual, the ring and `far`); otherwise `f` is arbitrary (the `below` heap
+    /// too).
     fn check_open_list(monotone: bool, f_range: u64) {
         let mut open = OpenList::default();
         let mut model: Vec<u128> = Vec::new();
@@ -1086,9 +1087,10 @@ mod tests {
     fn open_list_pops_in_key_order() {
         check_open_list(false, 50);
         check_open_list(false, 1 << 40);
+        // One slot (level and residual only), then within the ring's 2^23-unit window.
         check_open_list(true, 3);
         check_open_list(true, 3_000_000);
-        // Wide f ranges: entries start in high buckets and move down many times.
+        // Beyond the window: keys wait in `far` and move into the ring as it advances.
         check_open_list(true, 1 << 29);
         check_open_list(true, 1 << 34);
     }
