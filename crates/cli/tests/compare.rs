@@ -1,41 +1,19 @@
 //! `perform-cli compare` (planner studies) and `perform-cli plan` with the sampling,
 //! potential-field and hybrid planners (seeds, drawn trees and fields).
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-use std::sync::atomic::{AtomicUsize, Ordering};
+mod common;
 
-fn repo(rel: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(rel)
-}
+use common::{perform, repo, stderr, stdout};
+use std::path::Path;
+use std::process::Output;
 
+/// Runs the subcommand `sub` with `args`.
 fn cli(sub: &str, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_perform-cli"))
-        .arg(sub)
-        .args(args)
-        .output()
-        .expect("cannot run perform-cli")
+    perform(&[&[sub], args].concat())
 }
 
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn temp_dir() -> PathBuf {
-    static N: AtomicUsize = AtomicUsize::new(0);
-    let dir = std::env::temp_dir().join(format!(
-        "perform-cli-compare-{}-{}",
-        std::process::id(),
-        N.fetch_add(1, Ordering::Relaxed)
-    ));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+fn temp_dir() -> std::path::PathBuf {
+    common::temp_dir("compare")
 }
 
 fn s(p: &Path) -> &str {

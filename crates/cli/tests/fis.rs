@@ -1,27 +1,20 @@
 //! `perform-cli fis ...` run as a binary.
 
+mod common;
+
+use common::perform as run;
 use std::path::PathBuf;
-use std::process::{Command, Output};
 
 fn fixture(name: &str) -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fixtures/fis")
+    common::repo("fixtures/fis")
         .join(name)
         .display()
         .to_string()
 }
 
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_perform-cli"))
-        .args(args)
-        .output()
-        .expect("binary runs")
-}
-
+/// `name` in a fresh scratch directory.
 fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("perform-cli-fis-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir.join(name)
+    common::temp_dir("fis").join(name)
 }
 
 #[test]

@@ -1,5 +1,7 @@
 //! `perform-cli mission diff|show` on scenario files.
 
+mod common;
+
 use std::path::PathBuf;
 use std::process::Command;
 
@@ -8,9 +10,7 @@ fn bin() -> Command {
 }
 
 fn temp_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("perform-cli-mission-{tag}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::temp_dir(&format!("mission-{tag}"))
 }
 
 const TRANSIT: &str = r#"

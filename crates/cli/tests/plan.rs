@@ -1,42 +1,19 @@
 //! `perform-cli plan`: formats, output, exit codes.
 
 use grid::{CollisionChecker, Map, Point, movingai};
+mod common;
+
+use common::{repo, stderr, stdout};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::process::Output;
 
-fn repo(rel: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(rel)
-}
-
+/// Runs `perform-cli plan` with `args`.
 fn plan(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_perform-cli"))
-        .arg("plan")
-        .args(args)
-        .output()
-        .expect("cannot run perform-cli")
+    common::perform(&[&["plan"], args].concat())
 }
 
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-/// A fresh directory under the system temp dir.
 fn temp_dir() -> PathBuf {
-    static N: AtomicUsize = AtomicUsize::new(0);
-    let dir = std::env::temp_dir().join(format!(
-        "perform-cli-plan-{}-{}",
-        std::process::id(),
-        N.fetch_add(1, Ordering::Relaxed)
-    ));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::temp_dir("plan")
 }
 
 /// Parses the JSON output and checks it has exactly the documented keys, in order.

@@ -1,27 +1,14 @@
 //! `perform-cli run`: every case-study fixture end to end (fast mode), the report, the files,
 //! reproducibility and exit codes.
 
+mod common;
+
+use common::{perform, repo};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn repo(rel: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(rel)
-}
-
-fn perform(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_perform-cli"))
-        .args(args)
-        .output()
-        .expect("cannot run perform-cli")
-}
 
 fn out_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("perform-cli-run-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
+    common::temp_dir(&format!("run-{tag}"))
 }
 
 /// Runs fixture `n` in fast mode into a fresh directory; returns the directory, the parsed

@@ -1,27 +1,13 @@
 //! `perform-cli score`: scoring logged runs - a real MOOS-IvP alog and vehicle-sim CSVs.
 
+mod common;
+
+use common::{perform, repo};
 use serde_json::Value;
 use std::path::PathBuf;
-use std::process::{Command, Output};
-
-fn repo(rel: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(rel)
-}
-
-fn perform(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_perform-cli"))
-        .args(args)
-        .output()
-        .expect("cannot run perform-cli")
-}
 
 fn temp_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("perform-cli-score-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::temp_dir(&format!("score-{tag}"))
 }
 
 /// The MOOS transit mission as a scenario task: its five waypoints, scored with Case Study
