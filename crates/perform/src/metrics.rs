@@ -55,7 +55,8 @@ pub fn total_distance(track: &Track) -> Real {
         .samples()
         .windows(2)
         .map(|w| (w[1].position - w[0].position).norm())
-        .sum()
+        // Not `sum()`: an empty f64 sum is -0.0.
+        .fold(0.0, |total, l| total + l)
 }
 
 /// The combined uncertainty of eq 7.2: the l2-norm `sqrt(sum u_i^2)` of per-measurement
@@ -239,7 +240,10 @@ pub fn mean_speed(track: &Track) -> Option<Real> {
 
 /// Length of a polyline, metres.
 pub fn polyline_length(points: &[Point]) -> Real {
-    points.windows(2).map(|w| (w[1] - w[0]).norm()).sum()
+    points
+        .windows(2)
+        .map(|w| (w[1] - w[0]).norm())
+        .fold(0.0, |total, l| total + l)
 }
 
 /// Path percent error, `100 |L_flown - L_planned| / L_planned` (see the module docs).

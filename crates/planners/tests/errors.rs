@@ -1,9 +1,10 @@
 //! Each failure has its own error: blocked or outside endpoints, no path, budget, bad
 //! parameters, non-finite input.
 
-use grid::{CellState, OccupancyGrid, Point};
+use grid::{Cell, CellState, OccupancyGrid, Point};
 use planners::graph::{
-    AStar, AStarParams, Dijkstra, Jps, JpsParams, LazyThetaStar, ThetaStar, ThetaStarParams,
+    AStar, AStarParams, Dijkstra, GridSearch, Jps, JpsParams, LazyThetaStar, SearchContext,
+    SearchGrid, ThetaStar, ThetaStarParams,
 };
 use planners::{PlanError, Planner, Problem};
 
@@ -184,8 +185,22 @@ fn start_equals_goal() {
     for planner in all_graph_planners() {
         let plan = planner.plan(&p).unwrap();
         assert_eq!(plan.length, 0.0, "{}", planner.name());
+        // +0, not -0 (an empty f64 sum), which prints as "-0.000".
+        assert!(plan.length.is_sign_positive(), "{}", planner.name());
         assert_eq!(plan.waypoints.len(), 2);
     }
+    let search = SearchGrid::new(&grid, false).unwrap();
+    let path = AStar::default()
+        .search(
+            &search,
+            &mut SearchContext::new(),
+            Cell::new(0, 0),
+            Cell::new(0, 0),
+        )
+        .unwrap();
+    assert_eq!(path.cells, vec![Cell::new(0, 0)]);
+    assert!(path.cost == 0.0 && path.cost.is_sign_positive());
+    assert!(planners::path_length(&[Point::new(1.0, 2.0)]).is_sign_positive());
     // Start and goal in one cell but not at its centre: through the centre.
     let p = Problem::new(&grid, Point::new(0.2, 0.5), Point::new(0.8, 0.5));
     let plan = AStar::default().plan(&p).unwrap();

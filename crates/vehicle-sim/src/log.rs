@@ -269,7 +269,8 @@ impl TrajectoryLog {
         self.records
             .windows(2)
             .map(|w| (w[1].position() - w[0].position()).norm())
-            .sum()
+            // Not `sum()`: an empty f64 sum is -0.0.
+            .fold(0.0, |total, l| total + l)
     }
 
     /// Writes the log as CSV (columns: [`COLUMNS`]).

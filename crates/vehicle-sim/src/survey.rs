@@ -109,7 +109,11 @@ impl Survey {
 
     /// Total length of the survey lines (not the turns), m.
     pub fn line_length(&self) -> Real {
-        self.lines.iter().map(|[a, b]| (b - a).norm()).sum()
+        // Not `sum()`: an empty f64 sum is -0.0.
+        self.lines
+            .iter()
+            .map(|[a, b]| (b - a).norm())
+            .fold(0.0, |total, l| total + l)
     }
 }
 

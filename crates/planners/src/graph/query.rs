@@ -97,7 +97,8 @@ pub(crate) fn exact_cost(grid: &SearchGrid, cells: &[Cell], cost_scale: Real) ->
                 len
             }
         })
-        .sum()
+        // Not `sum()`: an empty f64 sum is -0.0, printed as "-0.000" for a one-cell path.
+        .fold(0.0, |total, len| total + len)
 }
 
 /// Turns a core result into a [`CellPath`].
