@@ -31,6 +31,20 @@ struct Bench {
     queries: Vec<movingai::Scenario>,
 }
 
+impl Bench {
+    /// The free-cell bitmap `pathfinding` searches, with the grid's width and height.
+    fn free_cells(&self) -> (Vec<bool>, i32, i32) {
+        let free = self
+            .grid
+            .states()
+            .iter()
+            .map(|&s| s == grid::CellState::Free)
+            .collect();
+        let g = self.grid.geometry();
+        (free, g.width() as i32, g.height() as i32)
+    }
+}
+
 fn data(rel: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("../../fixtures/data")
@@ -169,16 +183,7 @@ fn report(benches: &[Bench]) {
     );
     for b in benches {
         let mut ctx = SearchContext::new();
-        let free: Vec<bool> = b
-            .grid
-            .states()
-            .iter()
-            .map(|&s| s == grid::CellState::Free)
-            .collect();
-        let (w, h) = (
-            b.grid.geometry().width() as i32,
-            b.grid.geometry().height() as i32,
-        );
+        let (free, w, h) = b.free_cells();
         // Accuracy first: every planner against the optimum.
         for q in &b.queries {
             let (pf, _) = pathfinding_astar_on(&free, w, h, q.start, q.goal);
@@ -304,16 +309,7 @@ fn profile_only(benches: &[Bench], planner: &str) {
         let mut expansions = 0;
         let mut digest = 0xcbf2_9ce4_8422_2325u64;
         if planner == "pathfinding" {
-            let free: Vec<bool> = b
-                .grid
-                .states()
-                .iter()
-                .map(|&s| s == grid::CellState::Free)
-                .collect();
-            let (w, h) = (
-                b.grid.geometry().width() as i32,
-                b.grid.geometry().height() as i32,
-            );
+            let (free, w, h) = b.free_cells();
             for q in &b.queries {
                 expansions += pathfinding_astar_on(&free, w, h, q.start, q.goal).1;
             }

@@ -150,20 +150,7 @@ fn harbour_pfm_cannot_leave_the_cove_and_the_hybrid_detours_around_the_headland(
         }
         other => panic!("pfm should be trapped in the cove: {other:?}"),
     }
-    let plan = Hybrid::new(table_3_1_real_environment())
-        .unwrap()
-        .plan(&problem)
-        .unwrap();
-    check_reaches(&plan, &problem, map.grid());
-    // Out of the cove's mouth and around the northern headland (tip x 87.5).
-    assert!(plan.waypoints.iter().any(|p| p.x > 88.0));
-    let astar = AStar::default().plan(&problem).unwrap();
-    assert!(
-        plan.length < 1.15 * astar.length,
-        "{} vs A* {}",
-        plan.length,
-        astar.length
-    );
+    let (plan, astar) = rounds_the_headland(table_3_1_real_environment(), &problem, 1.15);
     // More conservative than A*: farther from the shore at its closest.
     let clearance = grid::DistanceField::new(map.grid());
     assert!(
@@ -194,17 +181,32 @@ fn harbour_goal_far_behind_the_exit_needs_a_larger_k_a() {
         }
         other => panic!("the Table 3.1 hybrid should stall in the cove: {other:?}"),
     }
-    let plan = Hybrid::new(HybridParams {
+    let params = HybridParams {
         k_a: 10_000.0,
         ..table_3_1_real_environment()
-    })
-    .unwrap()
-    .plan(&problem)
-    .unwrap();
-    check_reaches(&plan, &problem, map.grid());
+    };
+    rounds_the_headland(params, &problem, 1.1);
+}
+
+/// Plans the harbour `problem` with the hybrid and checks that the path is free, gets out
+/// of the cove's mouth and round the northern headland (tip x 87.5), and is at most
+/// `max_ratio` times A*'s length. Returns both plans.
+fn rounds_the_headland(
+    params: HybridParams,
+    problem: &Problem<'_>,
+    max_ratio: f64,
+) -> (planners::Plan, planners::Plan) {
+    let plan = Hybrid::new(params).unwrap().plan(problem).unwrap();
+    check_reaches(&plan, problem, problem.grid);
     assert!(plan.waypoints.iter().any(|p| p.x > 88.0));
-    let astar = AStar::default().plan(&problem).unwrap();
-    assert!(plan.length < 1.1 * astar.length);
+    let astar = AStar::default().plan(problem).unwrap();
+    assert!(
+        plan.length < max_ratio * astar.length,
+        "{} vs A* {}",
+        plan.length,
+        astar.length
+    );
+    (plan, astar)
 }
 
 /// Mean distance from the points of `line` to the nearest point of `path`'s waypoints.
