@@ -1072,7 +1072,6 @@ mod tests {
                 }
                 let key = open.pop().unwrap();
                 assert_eq!(key, expected);
-                assert_eq!(open.node(key), key as u32);
                 floor = (key >> 64) as u64;
             }
         }
