@@ -372,6 +372,38 @@ impl Map {
         self.planners = planners;
     }
 
+    /// The footprint grid: the true obstacles grown by [`Map::vehicle_radius`] alone,
+    /// without the safety buffer, on the planning grid's geometry; for a raster map, the
+    /// raster itself ([`Map::base_grid`]), whose cells stand for the obstacles.
+    ///
+    /// This is where the hull itself may not go. Planners that measure clearance (the
+    /// hybrid PFM/A*'s repulsion, eq 3.6) use it beside the buffered [`Map::grid`]; see
+    /// `planners::Problem::footprint`.
+    ///
+    /// ```
+    /// use grid::{Cell, GridGeometry, Map, Obstacle, Point};
+    /// let geometry = GridGeometry::new(Point::origin(), 1.0, 10, 10)?;
+    /// let square = Obstacle::Rectangle { min: [4.0, 4.0], max: [6.0, 6.0] };
+    /// let map = Map::new(geometry, vec![square], 1.0, 0.0)?;
+    /// let footprint = map.footprint_grid()?;
+    /// // The buffer grows the planning grid's obstacle by a cell; the footprint's is bare.
+    /// assert!(!map.grid().is_free(Cell::new(3, 5)));
+    /// assert!(footprint.is_free(Cell::new(3, 5)));
+    /// assert!(!footprint.is_free(Cell::new(4, 5)));
+    /// # Ok::<(), grid::GridError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`crate::GridError`] if the grid cannot be allocated or rasterised.
+    pub fn footprint_grid(&self) -> Result<OccupancyGrid, GridError> {
+        if self.raster {
+            return Ok(self.base.clone());
+        }
+        let mut grid = OccupancyGrid::new(*self.geometry(), CellState::Free)?;
+        grid.rasterise(&self.obstacles, self.vehicle_radius)?;
+        Ok(grid)
+    }
+
     /// An exact checker over the true shapes inflated by [`Map::inflation_radius`] inside
     /// the grid's bounds; `None` for a raster map (use the grid itself, which implements
     /// [`crate::CollisionChecker`] exactly over its cells).

@@ -87,6 +87,46 @@ pub enum PerformError {
         /// What is allowed.
         reason: String,
     },
+    /// A grid operation failed: an obstacle shape the grid rejects (after a scenario
+    /// offset, say), rasterising obstacles, a grid too large to allocate. The cause is the
+    /// source; fix the shape or the map.
+    #[error("{context}")]
+    Grid {
+        /// What was being done, e.g. `rasterising the known obstacles`.
+        context: String,
+        /// The grid's error.
+        #[source]
+        source: grid::GridError,
+    },
+    /// A planner could not be built or found no path: the source says which (no path, a
+    /// budget spent, a bad parameter).
+    #[error("{context}")]
+    Plan {
+        /// The planner and query, e.g. `planner astar: (1.00, 2.00) -> (5.00, 6.00)`.
+        context: String,
+        /// The planner's error.
+        #[source]
+        source: planners::PlanError,
+    },
+    /// The simulation rejected its configuration or failed while running (a guidance
+    /// route with too few points, a vehicle configuration out of range).
+    #[error("{context}")]
+    Simulation {
+        /// What was being simulated, e.g. `task "transit"`.
+        context: String,
+        /// The simulator's error.
+        #[source]
+        source: vehicle_sim::SimError,
+    },
+    /// A fuzzy system could not evaluate its inputs (a value outside every set, say).
+    #[error("{context}")]
+    FuzzyEvaluation {
+        /// The scored item and its system.
+        context: String,
+        /// it2fuzzy's error.
+        #[source]
+        source: it2fuzzy::EvalError,
+    },
     /// A trajectory that cannot be used: empty, a NaN position, time running backwards.
     #[error("trajectory sample {index}: {reason}")]
     InvalidTrack {

@@ -90,6 +90,7 @@
 pub mod alog;
 mod error;
 pub mod evaluate;
+mod event;
 pub mod figures;
 pub mod metrics;
 pub mod mission;
@@ -102,12 +103,14 @@ mod sha256;
 mod track;
 
 pub use error::PerformError;
+pub use event::RunEvent;
+pub use metrics::{Metric, MetricValue};
 pub use mission::{Mission, MissionNode, Task, TaskKind, TaskSignature, Transition};
 pub use param::{Param, ParamSampler, derive_seed};
 pub use run::{
     LogScore, RunOptions, RunResult, RunSet, read_track, run, score_track, track_from_log,
 };
-pub use scenario::{MetricValue, Scenario};
+pub use scenario::Scenario;
 pub use score::{
     RollUp, RollUpWarning, RolledNode, SCORE_MAX, SCORE_MIN, Score, ScoreNode, ScoreNodeKind,
     WEIGHT_SUM_TOLERANCE, WeightPolicy,

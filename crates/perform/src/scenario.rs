@@ -178,27 +178,7 @@ pub const METRICS: [(&str, &str); 24] = [
     ),
 ];
 
-/// A metric's value: a number, a boolean outcome or a linguistic term.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-#[serde(untagged)]
-pub enum MetricValue {
-    /// A number in the metric's unit.
-    Number(f64),
-    /// A binary outcome.
-    Bool(bool),
-    /// A linguistic term given by the test engineer, e.g. `"clear"` (Table 8.8).
-    Term(String),
-}
-
-impl std::fmt::Display for MetricValue {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            MetricValue::Number(v) => write!(f, "{v:.3}"),
-            MetricValue::Bool(b) => write!(f, "{b}"),
-            MetricValue::Term(t) => write!(f, "{t}"),
-        }
-    }
-}
+pub use crate::metrics::MetricValue;
 
 /// Where a fuzzy system comes from.
 #[derive(Clone, Debug, PartialEq)]

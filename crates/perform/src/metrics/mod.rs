@@ -36,6 +36,10 @@
 //!   `match_radius` of the true object, that detection's location error (distance to the
 //!   truth), and its time since the task started.
 
+mod catalogue;
+
+pub use catalogue::{Metric, MetricValue};
+
 use crate::{PerformError, Track};
 use grid::parry::query::{self, ClosestPoints, Ray};
 use grid::parry::shape::{Segment, SharedShape};
