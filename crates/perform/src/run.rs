@@ -1049,13 +1049,8 @@ fn plan_leg(
                 reason: "no free cell near the vehicle".into(),
             })?
     };
-    let problem = Problem {
-        grid,
-        checker: None,
-        start,
-        goal,
-        goal_tolerance: tolerance.min(0.5 * grid.geometry().resolution()),
-    };
+    let mut problem = Problem::new(grid, start, goal);
+    problem.goal_tolerance = tolerance.min(0.5 * grid.geometry().resolution());
     let plan = planner
         .plan(&problem)
         .map_err(|e| PerformError::InvalidValue {
@@ -1101,13 +1096,8 @@ fn plan_hybrid_leg(
     let p: HybridParams = toml::Value::Table(params.clone())
         .try_into()
         .map_err(|e: toml::de::Error| bad(&e))?;
-    let problem = Problem {
-        grid,
-        checker: None,
-        start: from,
-        goal,
-        goal_tolerance: tolerance.min(0.5 * grid.geometry().resolution()),
-    };
+    let mut problem = Problem::new(grid, from, goal);
+    problem.goal_tolerance = tolerance.min(0.5 * grid.geometry().resolution());
     let plan = Hybrid::new(p)
         .and_then(|h| h.plan_with_footprint(&problem, footprint))
         .map_err(|e| bad(&e))?;
