@@ -128,7 +128,7 @@ def crate_graph(src):
             for target, name in expand_use(u.group(2)):
                 reexports[m][name] = absolute(m, target, files)
     edges = defaultdict(set)
-    path_re = re.compile(r"\b(crate|super|self)((?:::\w+)+|::\{)")
+    path_re = re.compile(r"\b(crate|super|self)((?:::\w+)+)")
     for m, t in stripped.items():
         for use in re.finditer(r"\buse\s+([^;]+);", t, re.S):
             for target, _ in expand_use(use.group(1)):
