@@ -7,6 +7,7 @@ mod model;
 mod moos;
 mod sensing;
 mod simulation;
+mod snapshot;
 
 use grid::Real;
 use vehicle_sim::{AutopilotParams, NavSensorParams, SimConfig, VehicleConfig};
