@@ -91,6 +91,7 @@ mod frame;
 pub mod layers;
 pub mod los;
 pub mod map;
+mod math;
 pub mod movingai;
 mod obstacle;
 mod occupancy;
@@ -108,16 +109,6 @@ pub use frame::{
 };
 pub use layers::{ChangeSet, LayeredGrid};
 pub use map::{Map, PlannerParams};
+pub use math::{Point, Real, Vector, na, parry};
 pub use obstacle::Obstacle;
 pub use occupancy::{CellState, OccupancyGrid};
-
-/// The one float type of the workspace.
-pub type Real = f64;
-/// parry2d (f64 build), re-exported so downstream crates share one version.
-pub use parry2d_f64 as parry;
-/// The nalgebra that parry2d re-exports; use this one, never a separate nalgebra.
-pub use parry2d_f64::na;
-/// A point in the world frame, metres.
-pub type Point = na::Point2<Real>;
-/// A vector in the world frame (metres, or a force or velocity in world axes).
-pub type Vector = na::Vector2<Real>;
