@@ -1,17 +1,17 @@
 //! Battery: capacity, hotel load and thrust power.
-//!
-//! The electrical load is `hotel_power + thruster_power (|Tp|^k + |Ts|^k)` watts for actual
-//! normalised thrusts `Tp`, `Ts` and exponent `k`. Momentum theory gives shaft power
-//! proportional to thrust^1.5 for a propeller at rest (bollard pull), hence the default
-//! `k = 1.5`; `k = 1` models a load linear in thrust. The simulation integrates the load with
-//! the same RK4 stages as the vehicle, so a constant command gives the analytic energy.
 
 use crate::error::{SimError, in_range, non_negative, positive};
 use grid::Real;
 use serde::{Deserialize, Serialize};
 
 /// Battery and power-draw parameters. The default is the TUPPS tank vehicle (see
-/// [`crate::presets`]).
+/// [`VehicleConfig::tupps`](crate::VehicleConfig::tupps)).
+///
+/// The electrical load is `hotel_power + thruster_power (|Tp|^k + |Ts|^k)` watts for actual
+/// normalised thrusts `Tp`, `Ts` and exponent `k`. Momentum theory gives shaft power
+/// proportional to thrust^1.5 for a propeller at rest (bollard pull), hence the default
+/// `k = 1.5`; `k = 1` models a load linear in thrust. The simulation integrates the load with
+/// the same RK4 stages as the vehicle, so a constant command gives the analytic energy.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct BatteryParams {

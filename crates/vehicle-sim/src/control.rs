@@ -1,9 +1,5 @@
 //! Control: heading (bang-bang, as TUPPS flew, or PID), speed (PID with model feedforward),
 //! and the allocation of (surge, yaw) demands to the two thrusters.
-//!
-//! Demands are normalised so gains carry over between vehicles: the surge demand is a
-//! common-mode thrust in [-1, 1] and the yaw demand a fraction of the largest yaw moment,
-//! `arm F (1 + reverse_ratio)`, in [-1, 1].
 
 use crate::error::{SimError, in_range, non_negative};
 use crate::guidance::{GuidanceInput, Setpoint};
@@ -247,6 +243,10 @@ pub fn allocate(surge: Real, yaw: Real, reverse_ratio: Real) -> ThrustCommand {
 }
 
 /// Heading and speed autopilot: a [`Setpoint`] and the measured state in, thrusts out.
+///
+/// Demands are normalised so gains carry over between vehicles: the surge demand is a
+/// common-mode thrust in [-1, 1] and the yaw demand a fraction of the largest yaw moment,
+/// `arm F (1 + reverse_ratio)`, in [-1, 1].
 #[derive(Clone, Debug, PartialEq)]
 pub struct Autopilot {
     params: AutopilotParams,

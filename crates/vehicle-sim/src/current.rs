@@ -1,14 +1,14 @@
 //! Water currents that drift the vehicle.
-//!
-//! The vehicle's velocity through the water comes from its model; the current adds to it, so
-//! the velocity over ground is `R(yaw) [surge, sway] + current(x, y)` (the usual irrotational
-//! current assumption, Fossen 2021 section 10.3).
 
 use crate::error::{SimError, finite};
 use grid::{GridGeometry, Point, Real, Vector};
 use serde::{Deserialize, Serialize};
 
 /// A current field in the world frame, m/s (x east, y north).
+///
+/// The vehicle's velocity through the water comes from its model; the current adds to it, so
+/// the velocity over ground is `R(yaw) [surge, sway] + current(x, y)` (the usual irrotational
+/// current assumption, Fossen 2021 section 10.3).
 ///
 /// In TOML: `{ kind = "uniform", velocity = [0.1, 0.0] }` or a gridded field
 /// `{ kind = "gridded", origin = [0, 0], resolution = 10, width = 2, height = 1,

@@ -1,9 +1,4 @@
 //! Mission events and injected faults.
-//!
-//! Events are what the dissertation's missions are decomposed by (launch, arrival at a
-//! region, obstacle detected, battery warning, system fault, arrival at the recovery point;
-//! sections 8.3 and 8.4). Each is stamped with the simulation time. In the CSV log they are
-//! written as JSON objects (`{"t":12.5,"kind":"waypoint_reached","index":2,...}`).
 
 use crate::error::{SimError, finite, non_negative};
 use grid::Real;
@@ -20,6 +15,11 @@ pub enum Thruster {
 }
 
 /// Something that happened during a run, at time `t`.
+///
+/// Events are what the dissertation's missions are decomposed by (launch, arrival at a
+/// region, obstacle detected, battery warning, system fault, arrival at the recovery point;
+/// sections 8.3 and 8.4). Each is stamped with the simulation time. In the CSV log they are
+/// written as JSON objects (`{"t":12.5,"kind":"waypoint_reached","index":2,...}`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Event {
     /// Simulation time, s.

@@ -1,11 +1,5 @@
 //! Heading/speed fields: the output of the hybrid PFM/A* planner, and how the vehicle
 //! follows one.
-//!
-//! The dissertation's TUPPS "retrieves a desired heading by indexing into this matrix based on
-//! the ASV's current location" (section 3.4.1). [`HeadingSpeedMatrix`] is that matrix, over a
-//! [`GridGeometry`], with a heading and a speed per cell; any other field (a closure, a
-//! planner's own type adapted by the caller) implements [`HeadingField`].
-//! [`FieldGuidance`] turns a field into a [`Guidance`].
 
 use crate::error::{SimError, positive};
 use crate::events::EventKind;
@@ -24,6 +18,12 @@ pub struct FieldSample {
 
 /// Anything that gives a desired heading and speed at a world position; `None` where the
 /// field has no command (outside it, in an obstacle, at the goal).
+///
+/// The dissertation's TUPPS "retrieves a desired heading by indexing into this matrix based on
+/// the ASV's current location" (section 3.4.1). [`HeadingSpeedMatrix`] is that matrix, over a
+/// [`GridGeometry`], with a heading and a speed per cell; any other field (a closure, a
+/// planner's own type adapted by the caller) implements [`HeadingField`].
+/// [`FieldGuidance`] turns a field into a [`Guidance`].
 ///
 /// Closures `Fn(Point) -> Option<FieldSample>` implement it:
 ///

@@ -1,11 +1,6 @@
 //! Guidance: the [`Guidance`] trait through which planners and behaviours drive the vehicle,
 //! and the behaviours built in (waypoints, line-of-sight track following, station keeping,
-//! sequences). Field following is in [`crate::field`], the lawnmower generator in
-//! [`crate::survey`].
-//!
-//! Guidance sees only the *measured* navigation state ([`GuidanceInput`]) and answers with a
-//! [`Setpoint`]: a desired heading and speed for the autopilot, raw thrusts, idle, or
-//! finished.
+//! sequences). Field following is in `field.rs`, the lawnmower generator in `survey.rs`.
 
 use crate::error::{SimError, non_negative, positive};
 use crate::events::EventKind;
@@ -85,6 +80,10 @@ impl Setpoint {
 }
 
 /// A guidance law: called at every control step with the measured state.
+///
+/// Guidance sees only the *measured* navigation state ([`GuidanceInput`]) and answers with a
+/// [`Setpoint`]: a desired heading and speed for the autopilot, raw thrusts, idle, or
+/// finished.
 ///
 /// Planners plug in from outside by implementing this trait (or by producing a waypoint
 /// list, or a [`crate::HeadingField`]). Implementations push events such as

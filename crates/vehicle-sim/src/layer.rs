@@ -1,12 +1,13 @@
-//! Where detections go: the [`DetectionLayer`] interface, implemented for the grid crate's
-//! [`LayeredGrid`] (static a-priori layer plus dynamic detection layer, with revisions; a
-//! detection changes it only where it blocks a cell that was free, so known obstacles do
-//! not trigger replans) and for a plain [`OccupancyGrid`] (for example a dynamic layer the
-//! caller owns, seeded with the a-priori map for the same reason).
+//! Where detections go: the [`DetectionLayer`] interface and its implementations.
 
 use grid::{CellState, LayeredGrid, OccupancyGrid, Point};
 
 /// A map layer that range detections are marked into.
+///
+/// Implemented for the grid crate's [`LayeredGrid`] (static a-priori layer plus dynamic detection
+/// layer, with revisions; a detection changes it only where it blocks a cell that was free, so
+/// known obstacles do not trigger replans) and for a plain [`OccupancyGrid`] (for example a dynamic
+/// layer the caller owns, seeded with the a-priori map for the same reason).
 pub trait DetectionLayer {
     /// Records an obstacle detection at world point `p`; returns whether the layer changed
     /// (a change is what triggers the replan hook).

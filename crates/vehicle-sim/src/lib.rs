@@ -21,7 +21,7 @@
 //!   world frame by [`sensor_to_world`] (dissertation eqs. 3.8-3.11) and into a
 //!   [`DetectionLayer`]; the [`ReplanHook`] may swap the guidance when the layer changes.
 //! - [`BatteryParams`], [`Event`]s, injected [`FaultSpec`]s, and the CSV [`TrajectoryLog`]
-//!   whose columns are documented in [`log`].
+//!   whose columns are documented there.
 //!
 //! Frame and units are the [`grid`] crate's: x east, y north, metres, seconds, headings in
 //! radians counter-clockwise from east (logs also carry compass degrees).
@@ -65,21 +65,21 @@
 //!   depletion; collision events.
 #![deny(missing_docs)]
 
-pub mod battery;
-pub mod control;
-pub mod current;
+mod battery;
+mod control;
+mod current;
 mod error;
-pub mod events;
-pub mod field;
-pub mod guidance;
-pub mod layer;
-pub mod log;
-pub mod model;
-pub mod presets;
-pub mod sensors;
-pub mod sim;
-pub mod survey;
-pub mod world;
+mod events;
+mod field;
+mod guidance;
+mod layer;
+mod log;
+mod model;
+mod presets;
+mod sensors;
+mod sim;
+mod survey;
+mod world;
 
 pub use battery::{Battery, BatteryParams, BatteryTransition};
 pub use control::{
@@ -97,7 +97,7 @@ pub use guidance::{
     StationKeepingParams, WaypointGuidance, WaypointParams,
 };
 pub use layer::{DetectionLayer, NoLayer};
-pub use log::{LogError, LogRecord, MeasuredRecord, SetpointRecord, TrajectoryLog};
+pub use log::{LOG_COLUMNS, LogError, LogRecord, MeasuredRecord, SetpointRecord, TrajectoryLog};
 pub use model::{
     DynamicModel, DynamicParams, KinematicModel, KinematicParams, ModelParams, PerformanceSpec,
     ThrustCommand, VehicleModel, VehicleState,

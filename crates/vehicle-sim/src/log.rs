@@ -1,32 +1,4 @@
-//! The fixed-rate trajectory log and its CSV format.
-//!
-//! # CSV columns
-//!
-//! One header row, then one row per record. Frame and units as the [`grid`] crate: x east, y
-//! north, metres, seconds; headings in radians counter-clockwise from east (`_rad`), except
-//! `heading_compass_deg`: compass degrees, 0 = north, clockwise, as MOOS-IvP's NAV_HEADING.
-//!
-//! | column | unit | meaning | on read |
-//! | --- | --- | --- | --- |
-//! | `t` | s | time since launch, non-decreasing | required |
-//! | `x`, `y` | m | true position (for a real run: the best position estimate) | required |
-//! | `heading_rad` | rad | true heading, CCW from east, (-pi, pi] | this or `heading_compass_deg` |
-//! | `heading_compass_deg` | deg | the same heading in compass degrees [0, 360), 0 = north, clockwise (MOOS NAV_HEADING) | used if `heading_rad` is absent |
-//! | `speed` | m/s | speed over ground | required |
-//! | `surge`, `sway` | m/s | body velocity through the water (sway to port) | optional |
-//! | `yaw_rate` | rad/s | CCW | optional |
-//! | `battery` | 0-1 | remaining charge, fraction of capacity | optional |
-//! | `energy_wh` | Wh | energy drawn since launch | optional |
-//! | `meas_x`, `meas_y`, `meas_heading_rad`, `meas_speed` | m, rad, m/s | measured state the autonomy saw | optional, all four together |
-//! | `meas_valid` | 0/1 | 0 during a positioning dropout | optional (default 1) |
-//! | `cmd_port`, `cmd_starboard` | [-1, 1] | commanded thrust | optional, both together |
-//! | `thrust_port`, `thrust_starboard` | [-1, 1] | actual thrust after lag and faults | optional, both together |
-//! | `des_heading_rad`, `des_speed` | rad, m/s | guidance setpoint (empty when idle) | optional, both together |
-//! | `events` | JSON | array of [`Event`]s with `t` after the previous row's and up to this row's | optional |
-//!
-//! Optional cells may be empty (no value in that row). Unknown columns are ignored, so logs
-//! from other tools can carry extra data. Numbers are written with Rust's shortest
-//! round-trip formatting, so writing and reading a log gives back the same `f64`s.
+//! The fixed-rate trajectory log and its CSV format (columns: [`TrajectoryLog`]).
 
 use crate::events::Event;
 use crate::model::ThrustCommand;
@@ -36,7 +8,7 @@ use std::io;
 use std::path::Path;
 
 /// The columns [`TrajectoryLog::write_csv`] writes, in order.
-pub const COLUMNS: [&str; 23] = [
+pub const LOG_COLUMNS: [&str; 23] = [
     "t",
     "x",
     "y",
@@ -133,6 +105,34 @@ impl LogRecord {
 }
 
 /// A fixed-rate log of a run: records and the events between them.
+///
+/// # CSV columns
+///
+/// One header row, then one row per record. Frame and units as the [`grid`] crate: x east, y
+/// north, metres, seconds; headings in radians counter-clockwise from east (`_rad`), except
+/// `heading_compass_deg`: compass degrees, 0 = north, clockwise, as MOOS-IvP's NAV_HEADING.
+///
+/// | column | unit | meaning | on read |
+/// | --- | --- | --- | --- |
+/// | `t` | s | time since launch, non-decreasing | required |
+/// | `x`, `y` | m | true position (for a real run: the best position estimate) | required |
+/// | `heading_rad` | rad | true heading, CCW from east, (-pi, pi] | this or `heading_compass_deg` |
+/// | `heading_compass_deg` | deg | the same heading in compass degrees [0, 360), 0 = north, clockwise (MOOS NAV_HEADING) | used if `heading_rad` is absent |
+/// | `speed` | m/s | speed over ground | required |
+/// | `surge`, `sway` | m/s | body velocity through the water (sway to port) | optional |
+/// | `yaw_rate` | rad/s | CCW | optional |
+/// | `battery` | 0-1 | remaining charge, fraction of capacity | optional |
+/// | `energy_wh` | Wh | energy drawn since launch | optional |
+/// | `meas_x`, `meas_y`, `meas_heading_rad`, `meas_speed` | m, rad, m/s | measured state the autonomy saw | optional, all four together |
+/// | `meas_valid` | 0/1 | 0 during a positioning dropout | optional (default 1) |
+/// | `cmd_port`, `cmd_starboard` | [-1, 1] | commanded thrust | optional, both together |
+/// | `thrust_port`, `thrust_starboard` | [-1, 1] | actual thrust after lag and faults | optional, both together |
+/// | `des_heading_rad`, `des_speed` | rad, m/s | guidance setpoint (empty when idle) | optional, both together |
+/// | `events` | JSON | array of [`Event`]s with `t` after the previous row's and up to this row's | optional |
+///
+/// Optional cells may be empty (no value in that row). Unknown columns are ignored, so logs
+/// from other tools can carry extra data. Numbers are written with Rust's shortest
+/// round-trip formatting, so writing and reading a log gives back the same `f64`s.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct TrajectoryLog {
     /// Records in time order.
@@ -164,8 +164,8 @@ pub enum LogError {
         #[source]
         source: csv::Error,
     },
-    /// A required column is absent from the header. Add it (see the column table in the
-    /// [module docs](self)).
+    /// A required column is absent from the header. Add it (see the column table of
+    /// [`TrajectoryLog`]).
     #[error("missing column {column:?}{}; header has: {found}", needed_by.map(|c| format!(" (needed with {c:?})")).unwrap_or_default())]
     MissingColumn {
         /// The missing column.
@@ -273,14 +273,14 @@ impl TrajectoryLog {
             .fold(0.0, |total, l| total + l)
     }
 
-    /// Writes the log as CSV (columns: [`COLUMNS`]).
+    /// Writes the log as CSV (columns: [`LOG_COLUMNS`]).
     ///
     /// # Errors
     /// [`LogError::Csv`] if the writer fails.
     pub fn write_csv<W: io::Write>(&self, writer: W) -> Result<(), LogError> {
         let mut w = csv::Writer::from_writer(writer);
         let wrap = |e: csv::Error| LogError::Csv { line: 0, source: e };
-        w.write_record(COLUMNS).map_err(wrap)?;
+        w.write_record(LOG_COLUMNS).map_err(wrap)?;
         let mut next_event = 0;
         let n = self.records.len();
         for (i, r) in self.records.iter().enumerate() {
@@ -363,7 +363,7 @@ impl TrajectoryLog {
         Self::read_csv(io::BufReader::new(f))
     }
 
-    /// Reads a CSV log (see the [module docs](self) for the columns).
+    /// Reads a CSV log (see [`TrajectoryLog`] for the columns).
     ///
     /// ```
     /// use vehicle_sim::{LogError, TrajectoryLog};

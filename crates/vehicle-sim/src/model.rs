@@ -1,31 +1,5 @@
 //! Vehicle models: a 3-DOF differential-thrust dynamic model integrated with fixed-step RK4,
 //! and a kinematic model in the manner of MOOS-IvP's uSimMarine.
-//!
-//! # Body frame
-//!
-//! x forward, y to port (left), z up; yaw rate positive counter-clockwise, as in the world
-//! frame of the [`grid`] crate. The port thruster sits at `y = +arm`, the starboard thruster
-//! at `y = -arm`, so more starboard thrust turns the vehicle to port (counter-clockwise).
-//!
-//! # Dynamic model
-//!
-//! With surge `u`, sway `v`, yaw rate `r` (through the water), thruster forces `Fp`, `Fs`:
-//!
-//! ```text
-//! m  du/dt = Fp + Fs + mv v r - (Xu + Xuu |u|) u
-//! mv dv/dt =         - m  u r - (Yv + Yvv |v|) v          (only when sway is enabled)
-//! I  dr/dt = arm (Fs - Fp)    - (Nr + Nrr |r|) r
-//! dx/dt = u cos(yaw) - v sin(yaw) + current_x(x, y)
-//! dy/dt = u sin(yaw) + v cos(yaw) + current_y(x, y)
-//! ```
-//!
-//! (Fossen 2021, *Handbook of Marine Craft Hydrodynamics and Motion Control*, eq. 6.116 with a
-//! diagonal mass matrix; the Munk moment is neglected as in Fossen's Otter model.) Each
-//! thruster force is `F T` for a normalised thrust `T >= 0` and `reverse_ratio F T` for
-//! `T < 0`; the thrust follows its command through a first-order lag, solved exactly over each
-//! step, while the rigid-body states use classical RK4. Without sway the steady state has the
-//! closed forms used in the tests: surge `u` solves `Xu u + Xuu u^2 = Fp + Fs`, yaw rate `r`
-//! solves `Nr r + Nrr r^2 = arm (Fs - Fp)`, and the turning radius is `u / r`.
 
 use crate::current::Current;
 use crate::error::{SimError, in_range, non_negative, positive};
@@ -79,6 +53,12 @@ impl ThrustCommand {
 }
 
 /// The vehicle's true state.
+///
+/// # Body frame
+///
+/// x forward, y to port (left), z up; yaw rate positive counter-clockwise, as in the world
+/// frame of the [`grid`] crate. The port thruster sits at `y = +arm`, the starboard thruster
+/// at `y = -arm`, so more starboard thrust turns the vehicle to port (counter-clockwise).
 #[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
 pub struct VehicleState {
     /// East position, m.
@@ -151,10 +131,31 @@ impl VehicleState {
     }
 }
 
-/// Physical coefficients of the 3-DOF dynamic model (see the [module docs](self)).
+/// Physical coefficients of the 3-DOF dynamic model.
 ///
-/// The default is the TUPPS tank vehicle, derived by [`DynamicParams::from_performance`]
-/// from [`PerformanceSpec::default`]; see [`crate::presets`] for the sources.
+/// # Equations
+///
+/// With surge `u`, sway `v`, yaw rate `r` (through the water), thruster forces `Fp`, `Fs`:
+///
+/// ```text
+/// m  du/dt = Fp + Fs + mv v r - (Xu + Xuu |u|) u
+/// mv dv/dt =         - m  u r - (Yv + Yvv |v|) v          (only when sway is enabled)
+/// I  dr/dt = arm (Fs - Fp)    - (Nr + Nrr |r|) r
+/// dx/dt = u cos(yaw) - v sin(yaw) + current_x(x, y)
+/// dy/dt = u sin(yaw) + v cos(yaw) + current_y(x, y)
+/// ```
+///
+/// (Fossen 2021, *Handbook of Marine Craft Hydrodynamics and Motion Control*, eq. 6.116 with a
+/// diagonal mass matrix; the Munk moment is neglected as in Fossen's Otter model.) Each
+/// thruster force is `F T` for a normalised thrust `T >= 0` and `reverse_ratio F T` for
+/// `T < 0`; the thrust follows its command through a first-order lag, solved exactly over each
+/// step, while the rigid-body states use classical RK4. Without sway the steady state has the
+/// closed forms used in the tests: surge `u` solves `Xu u + Xuu u^2 = Fp + Fs`, yaw rate `r`
+/// solves `Nr r + Nrr r^2 = arm (Fs - Fp)`, and the turning radius is `u / r`.
+///
+/// The default is the TUPPS tank vehicle, derived by [`DynamicParams::from_performance`] from
+/// [`PerformanceSpec::default`]; see [`VehicleConfig::tupps`](crate::VehicleConfig::tupps) for the
+/// sources.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct DynamicParams {
@@ -195,8 +196,9 @@ impl Default for DynamicParams {
     }
 }
 
-/// Performance figures from which [`DynamicParams::from_performance`] derives a consistent
-/// set of coefficients. The default is the TUPPS tank vehicle (see [`crate::presets`]).
+/// Performance figures from which [`DynamicParams::from_performance`] derives a consistent set of
+/// coefficients. The default is the TUPPS tank vehicle (see
+/// [`VehicleConfig::tupps`](crate::VehicleConfig::tupps)).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct PerformanceSpec {
@@ -594,9 +596,9 @@ impl DynamicModel {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct KinematicParams {
-    /// `[thrust percent, speed m/s]` pairs for forward thrust, thrust in (0, 100] increasing,
-    /// speed non-decreasing; `(0, 0)` is implied (and may be written first). Default: `[[100, 5]]` (uSimMarine's thrust
-    /// factor 20).
+    /// `[thrust percent, speed m/s]` pairs for forward thrust, thrust in (0, 100] increasing, speed
+    /// non-decreasing; `(0, 0)` is implied (and may be written first). Default: `[[100, 5]]`
+    /// (uSimMarine's thrust factor 20).
     pub thrust_map: Vec<[Real; 2]>,
     /// `[thrust percent, speed m/s]` pairs for reverse thrust, thrust in [-100, 0), speed <= 0.
     /// Empty: reverse thrust gives `-speed(|thrust|)` if `thrust_reflect`, else 0. Default:

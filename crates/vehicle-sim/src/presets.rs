@@ -1,55 +1,6 @@
 //! Vehicle configurations and the documented parameter sets: the TUPPS tank vehicle, a
-//! larger survey ASV and a REMUS-100-like AUV held at depth.
-//!
-//! # TUPPS (0.9 m x 0.6 m) and Froude scaling
-//!
-//! TUPPS has no published hydrodynamic model, so its figures are scaled from public models of
-//! similar twin-hull, twin-thruster vehicles. Under Froude similarity (same Froude number
-//! `U / sqrt(g L)`), speeds scale with `sqrt(L)`, times with `sqrt(L)`, rates with
-//! `1 / sqrt(L)`, lengths with `L` and masses with `L^3`:
-//!
-//! | source | L | top speed | scaled to 0.9 m | yaw figure | scaled |
-//! | --- | --- | --- | --- | --- | --- |
-//! | Fossen's Otter USV (PythonVehicleSimulator `otter.py`) | 2.0 m | 6 kn = 3.09 m/s | 2.07 m/s | T_yaw = 1 s; 21.5 deg/s at full differential (from its Nr, 10 Nr quadratic, 119.7 N / 66.7 N thrust, arm 0.395 m) | 0.67 s; 32 deg/s |
-//! | Clearpath Heron | 1.35 m | 1.7 m/s | 1.39 m/s | 33.6 N forward / 19.9 N reverse per thruster, arm 0.378 m | arm 0.25 m |
-//! | MOOS-IvP uSimMarine | - | - | - | 36 deg/s in differential mode; 0.5 m/s^2 deceleration limit | - |
-//!
-//! TUPPS is a low-cost tank platform with hobby thrusters, slower than either hull scales
-//! to; we take a top speed of 1.0 m/s (range 0.5-1.5), surge time constant 1 s, yaw time
-//! constant 0.5 s, 35 deg/s at full differential thrust (within the scaled 32 and uSimMarine's
-//! 36), reverse/forward thrust 0.58 (Otter 0.56, Heron 0.59), thruster lag 0.08 s (0.05-0.1)
-//! and a thruster arm of 0.22 m (Otter 0.18 and Heron 0.25 scaled, inside the 0.6 m beam).
-//! Mass is 15 kg (hull, electronics box, VLP-16, laptop, one battery) plus 10 % surge added
-//! mass as in the Otter model. [`DynamicParams::from_performance`] turns these into drag,
-//! thrust and inertia coefficients (4.85 N per thruster, 2.35 kg m^2).
-//!
-//! Battery: a 12 V 10 Ah pack (120 Wh; TUPPS 3.0 runs everything from one battery), 20 W
-//! hotel load (laptop, VLP-16 at about 8 W, Arduino, beacons) and 25 W per thruster at full
-//! thrust: about 1.7 h at full power. Positioning: Marvelmind indoor beacons, +/-0.02 m.
-//! Sensing: a VLP-16-like 360 degree lidar 0.2 m to port of the reference point (eq. 3.9), or
-//! for TUPPS 2.0 the three ultrasonic range finders.
-//!
-//! # Survey ASV
-//!
-//! Fossen's Otter USV as modelled in PythonVehicleSimulator (`otter.py`, Fossen 2021): 2.0 m x
-//! 1.08 m, 55 kg hull + 25 kg payload, surge added mass 0.1 m (so 85.5 kg), yaw inertia with
-//! added inertia 41.4 kg m^2, linear surge drag `24.4 g / Umax = 77.5 N s/m` (purely linear
-//! in that model), yaw drag `Nr = 41.4 N m s` plus `10 Nr |r| r`, thrust 119.7 N forward and
-//! 66.7 N reverse per propeller at arm 0.395 m. The propeller shaft time constant of 1 s is
-//! taken as a 0.5 s thrust lag (thrust ~ n^2). Sway uses the Otter's 1.5 m sway added mass
-//! and a cross-flow drag of about 200 N per (m/s)^2 (off by default). Battery (assumed, not
-//! from the model): 1.8 kWh, 40 W hotel, 300 W per thruster at full thrust. GPS positioning.
-//!
-//! # REMUS-100-like AUV (planar, at depth)
-//!
-//! From Fossen's `remus100.py` (after Allen et al. 2000, "Propulsion system performance
-//! enhancements on REMUS AUVs"): 1.6 m long, 0.19 m diameter, 31.9 kg, top speed 2.5 m/s at
-//! 1525 rpm, drag coefficient 0.42 on the frontal area, so about 38 N at 2.5 m/s (quadratic
-//! drag 6.1 N per (m/s)^2). The REMUS steers with a rudder; here a virtual thrust difference
-//! stands in for it, scaled to 12 deg/s at full rudder, yaw time constant 2 s. Battery: 1 kWh
-//! (REMUS 100 specification), 25 W hotel (navigation, sonar payload), 135 W per virtual
-//! thruster at full thrust, so about 42 W at the 1 m/s survey speed of case study V and an
-//! endurance of about 24 h, the figure the dissertation assumes (section 8.3).
+//! larger survey ASV and a REMUS-100-like AUV held at depth. Each preset's docs give its
+//! sources.
 
 use crate::battery::BatteryParams;
 use crate::control::{AutopilotParams, PidParams};
@@ -96,7 +47,35 @@ impl Default for VehicleConfig {
 
 impl VehicleConfig {
     /// TUPPS 3.0: the 0.9 m x 0.6 m tank vehicle with indoor positioning and a 360 degree
-    /// lidar (see the [module docs](self) for the sources).
+    /// lidar.
+    ///
+    /// # Sources and Froude scaling
+    ///
+    /// TUPPS has no published hydrodynamic model, so its figures are scaled from public models of
+    /// similar twin-hull, twin-thruster vehicles. Under Froude similarity (same Froude number
+    /// `U / sqrt(g L)`), speeds scale with `sqrt(L)`, times with `sqrt(L)`, rates with
+    /// `1 / sqrt(L)`, lengths with `L` and masses with `L^3`:
+    ///
+    /// | source | L | top speed | scaled to 0.9 m | yaw figure | scaled |
+    /// | --- | --- | --- | --- | --- | --- |
+    /// | Fossen's Otter USV (PythonVehicleSimulator `otter.py`) | 2.0 m | 6 kn = 3.09 m/s | 2.07 m/s | T_yaw = 1 s; 21.5 deg/s at full differential (from its Nr, 10 Nr quadratic, 119.7 N / 66.7 N thrust, arm 0.395 m) | 0.67 s; 32 deg/s |
+    /// | Clearpath Heron | 1.35 m | 1.7 m/s | 1.39 m/s | 33.6 N forward / 19.9 N reverse per thruster, arm 0.378 m | arm 0.25 m |
+    /// | MOOS-IvP uSimMarine | - | - | - | 36 deg/s in differential mode; 0.5 m/s^2 deceleration limit | - |
+    ///
+    /// TUPPS is a low-cost tank platform with hobby thrusters, slower than either hull scales
+    /// to; we take a top speed of 1.0 m/s (range 0.5-1.5), surge time constant 1 s, yaw time
+    /// constant 0.5 s, 35 deg/s at full differential thrust (within the scaled 32 and uSimMarine's
+    /// 36), reverse/forward thrust 0.58 (Otter 0.56, Heron 0.59), thruster lag 0.08 s (0.05-0.1)
+    /// and a thruster arm of 0.22 m (Otter 0.18 and Heron 0.25 scaled, inside the 0.6 m beam).
+    /// Mass is 15 kg (hull, electronics box, VLP-16, laptop, one battery) plus 10 % surge added
+    /// mass as in the Otter model. [`DynamicParams::from_performance`] turns these into drag,
+    /// thrust and inertia coefficients (4.85 N per thruster, 2.35 kg m^2).
+    ///
+    /// Battery: a 12 V 10 Ah pack (120 Wh; TUPPS 3.0 runs everything from one battery), 20 W
+    /// hotel load (laptop, VLP-16 at about 8 W, Arduino, beacons) and 25 W per thruster at full
+    /// thrust: about 1.7 h at full power. Positioning: Marvelmind indoor beacons, +/-0.02 m.
+    /// Sensing: a VLP-16-like 360 degree lidar 0.2 m to port of the reference point (eq. 3.9), or
+    /// for TUPPS 2.0 the three ultrasonic range finders.
     pub fn tupps() -> Self {
         Self {
             name: "TUPPS".into(),
@@ -123,7 +102,18 @@ impl VehicleConfig {
         }
     }
 
-    /// A larger survey ASV: Fossen's Otter model (see the [module docs](self)).
+    /// A larger survey ASV: Fossen's Otter model.
+    ///
+    /// # Sources
+    ///
+    /// Fossen's Otter USV as modelled in PythonVehicleSimulator (`otter.py`, Fossen 2021): 2.0 m x
+    /// 1.08 m, 55 kg hull + 25 kg payload, surge added mass 0.1 m (so 85.5 kg), yaw inertia with
+    /// added inertia 41.4 kg m^2, linear surge drag `24.4 g / Umax = 77.5 N s/m` (purely linear
+    /// in that model), yaw drag `Nr = 41.4 N m s` plus `10 Nr |r| r`, thrust 119.7 N forward and
+    /// 66.7 N reverse per propeller at arm 0.395 m. The propeller shaft time constant of 1 s is
+    /// taken as a 0.5 s thrust lag (thrust ~ n^2). Sway uses the Otter's 1.5 m sway added mass
+    /// and a cross-flow drag of about 200 N per (m/s)^2 (off by default). Battery (assumed, not
+    /// from the model): 1.8 kWh, 40 W hotel, 300 W per thruster at full thrust. GPS positioning.
     pub fn survey_asv() -> Self {
         let mass = 85.5;
         let dynamic = DynamicParams {
@@ -171,7 +161,18 @@ impl VehicleConfig {
         }
     }
 
-    /// A REMUS-100-like AUV held at depth, planar (see the [module docs](self)).
+    /// A REMUS-100-like AUV held at depth, planar.
+    ///
+    /// # Sources
+    ///
+    /// From Fossen's `remus100.py` (after Allen et al. 2000, "Propulsion system performance
+    /// enhancements on REMUS AUVs"): 1.6 m long, 0.19 m diameter, 31.9 kg, top speed 2.5 m/s at
+    /// 1525 rpm, drag coefficient 0.42 on the frontal area, so about 38 N at 2.5 m/s (quadratic
+    /// drag 6.1 N per (m/s)^2). The REMUS steers with a rudder; here a virtual thrust difference
+    /// stands in for it, scaled to 12 deg/s at full rudder, yaw time constant 2 s. Battery: 1 kWh
+    /// (REMUS 100 specification), 25 W hotel (navigation, sonar payload), 135 W per virtual
+    /// thruster at full thrust, so about 42 W at the 1 m/s survey speed of case study V and an
+    /// endurance of about 24 h, the figure the dissertation assumes (section 8.3).
     pub fn remus100() -> Self {
         let spec = PerformanceSpec {
             mass: 31.9 * 1.03,

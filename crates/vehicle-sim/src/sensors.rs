@@ -1,23 +1,6 @@
 //! Sensors: positioning, heading, speed and yaw rate with noise; a 2-D lidar; the
 //! three-beam ultrasonic layout of TUPPS 2.0; and the frame transforms that place a range
 //! return in the world (dissertation eqs. 3.8-3.11).
-//!
-//! # Frames (eqs. 3.8-3.11)
-//!
-//! Frame 0 is the world, frame 1 the vehicle (origin at its reference point, x forward, y to
-//! port), frame 2 the sensor, mounted at `(forward, left)` in frame 1 and rotated by `yaw`.
-//! A return at range `r` and bearing `b` (radians CCW in frame 2) is `P2 = (r cos b, r sin
-//! b, 1)`, and in the world `P0 = T01 T12 P2` with
-//!
-//! ```text
-//! T01 = | cos th  -sin th  x_v |     T12 = | cos m  -sin m  forward |
-//!       | sin th   cos th  y_v |           | sin m   cos m  left    |
-//!       |   0        0      1  |           |   0       0      1     |
-//! ```
-//!
-//! where `(x_v, y_v, th)` is the vehicle pose from the positioning system and heading sensor
-//! (so navigation error moves the detection) and `m` the mount yaw (0 in eq. 3.9, where the
-//! VLP-16 sits at `(0, 0.2)`). [`sensor_to_world`] computes `P0`.
 
 use crate::error::{SimError, in_range, non_negative, positive};
 use crate::world::{BeamFan, RayHit, World};
@@ -106,6 +89,23 @@ pub struct Mount {
 
 /// The world position of a range return (eq. 3.11): vehicle pose `(x_v, y_v, heading)`,
 /// sensor `mount`, `range` (m) and `bearing` (radians CCW in the sensor frame).
+///
+/// # Frames (eqs. 3.8-3.11)
+///
+/// Frame 0 is the world, frame 1 the vehicle (origin at its reference point, x forward, y to
+/// port), frame 2 the sensor, mounted at `(forward, left)` in frame 1 and rotated by `yaw`.
+/// A return at range `r` and bearing `b` (radians CCW in frame 2) is `P2 = (r cos b, r sin
+/// b, 1)`, and in the world `P0 = T01 T12 P2` with
+///
+/// ```text
+/// T01 = | cos th  -sin th  x_v |     T12 = | cos m  -sin m  forward |
+///       | sin th   cos th  y_v |           | sin m   cos m  left    |
+///       |   0        0      1  |           |   0       0      1     |
+/// ```
+///
+/// where `(x_v, y_v, th)` is the vehicle pose from the positioning system and heading sensor
+/// (so navigation error moves the detection) and `m` the mount yaw (0 in eq. 3.9, where the
+/// VLP-16 sits at `(0, 0.2)`). This function computes `P0`.
 ///
 /// ```
 /// use vehicle_sim::{Mount, sensor_to_world};

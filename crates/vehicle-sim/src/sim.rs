@@ -1,15 +1,4 @@
 //! The mission-level simulation loop.
-//!
-//! Each physics step of `dt` seconds integrates the vehicle (RK4) and the battery load. Every
-//! `control_period` the loop samples the navigation sensors (positioning at its own rate,
-//! sample-and-hold), reads the range sensors when due, marks detections into the caller's
-//! [`DetectionLayer`], calls the [`ReplanHook`] if the layer changed, asks the [`Guidance`]
-//! for a setpoint and turns it into thrusts with the [`Autopilot`]. Every `log_period` it
-//! writes a [`LogRecord`]. Faults switch on and off at their times.
-//!
-//! Randomness comes from one ChaCha8 generator per noise source, all seeded from
-//! [`SimConfig::seed`] on separate streams, so the same configuration, seed and guidance give
-//! a bit-identical log, and adding a sensor does not change the noise of the others.
 
 use crate::battery::{Battery, BatteryTransition};
 use crate::control::Autopilot;
@@ -237,6 +226,17 @@ impl std::fmt::Debug for RunOutput {
 
 /// A validated simulation setup: run settings, vehicle, world and faults. Runs borrow it, so
 /// one setup can be run many times (same seed, same log).
+///
+/// Each physics step of `dt` seconds integrates the vehicle (RK4) and the battery load. Every
+/// `control_period` the loop samples the navigation sensors (positioning at its own rate,
+/// sample-and-hold), reads the range sensors when due, marks detections into the caller's
+/// [`DetectionLayer`], calls the [`ReplanHook`] if the layer changed, asks the [`Guidance`]
+/// for a setpoint and turns it into thrusts with the [`Autopilot`]. Every `log_period` it
+/// writes a [`LogRecord`]. Faults switch on and off at their times.
+///
+/// Randomness comes from one ChaCha8 generator per noise source, all seeded from
+/// [`SimConfig::seed`] on separate streams, so the same configuration, seed and guidance give
+/// a bit-identical log, and adding a sensor does not change the noise of the others.
 #[derive(Debug, Clone)]
 pub struct Simulation {
     config: SimConfig,

@@ -2,9 +2,9 @@
 
 use crate::config;
 use grid::Point;
-use vehicle_sim::log::COLUMNS;
 use vehicle_sim::{
-    LogError, Simulation, TrajectoryLog, VehicleConfig, WaypointGuidance, WaypointParams, World,
+    LOG_COLUMNS, LogError, Simulation, TrajectoryLog, VehicleConfig, WaypointGuidance,
+    WaypointParams, World,
 };
 
 fn simulated_log() -> TrajectoryLog {
@@ -22,7 +22,7 @@ fn csv_round_trip_is_exact() {
     let log = simulated_log();
     assert!(log.records.len() > 100 && log.events.len() >= 3);
     let csv = log.to_csv_string().unwrap();
-    assert_eq!(csv.lines().next().unwrap(), COLUMNS.join(","));
+    assert_eq!(csv.lines().next().unwrap(), LOG_COLUMNS.join(","));
     let back = TrajectoryLog::read_csv(csv.as_bytes()).unwrap();
     assert_eq!(back, log);
     // The compass column says the same heading in degrees clockwise from north.
