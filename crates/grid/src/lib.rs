@@ -7,7 +7,8 @@
 //! the [`CollisionChecker`] trait that planners query, implemented exactly by
 //! [`OccupancyGrid`] (cells as closed squares) and by [`ShapeChecker`] (inflated shapes).
 //! [`DistanceField`] is the exact Euclidean distance transform; [`LayeredGrid`] combines a
-//! static and a dynamic layer for replanning; [`svg::SvgMap`] draws it all.
+//! static and a dynamic layer for replanning; [`svg::SvgMap`] draws it all. [`TomlSource`]
+//! turns TOML byte offsets into the line and column every loader's messages carry.
 //!
 //! # Frame and conventions
 //!
@@ -100,6 +101,7 @@ pub mod raster;
 pub mod ros;
 mod shape;
 pub mod svg;
+mod toml_source;
 
 pub use checker::{CollisionChecker, ShapeChecker};
 pub use distance::{DistanceField, DistanceParams};
@@ -112,3 +114,4 @@ pub use map::{Map, PlannerParams};
 pub use math::{Point, Real, Vector, na, parry};
 pub use obstacle::Obstacle;
 pub use occupancy::{CellState, OccupancyGrid};
+pub use toml_source::TomlSource;

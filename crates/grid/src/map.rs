@@ -30,6 +30,7 @@
 use crate::checker::check_radius;
 use crate::{
     Cell, CellState, GridError, GridGeometry, Obstacle, OccupancyGrid, Point, Real, ShapeChecker,
+    TomlSource,
 };
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -194,9 +195,9 @@ impl Map {
     /// fails validation; [`GridError::InvalidMapField`] for a bad size, start or goal; each
     /// with line and column.
     pub fn from_toml_str(text: &str, source_name: &str) -> Result<Self, GridError> {
-        let loc = Locator { text, source_name };
-        let raw: RawMap = toml::from_str(text).map_err(|e| loc.toml_error(&e))?;
-        loc.build(raw)
+        let source = TomlSource::new(text, source_name);
+        let raw: RawMap = source.parse()?;
+        Locator { source }.build(raw)
     }
 
     /// Reads a map: TOML (`.toml`), Moving AI (`.map`, 1 m cells with origin (0, 0)) or a ROS
@@ -490,38 +491,23 @@ pub const OBSTACLE_KINDS: [&str; 5] = [
     "polygon",
 ];
 
+/// Builds a [`Map`] from its raw TOML form, locating every error in the source.
 struct Locator<'a> {
-    text: &'a str,
-    source_name: &'a str,
+    source: TomlSource<'a>,
 }
 
-impl Locator<'_> {
-    /// 1-based line and column (in characters) of byte `offset`.
-    fn line_column(&self, offset: usize) -> (usize, usize) {
-        let mut offset = offset.min(self.text.len());
-        while !self.text.is_char_boundary(offset) {
-            offset -= 1;
-        }
-        let before = &self.text[..offset];
-        let line = before.matches('\n').count() + 1;
-        let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-        (line, before[line_start..].chars().count() + 1)
-    }
+/// The optional position fields of a map file, as written.
+type SpannedPoint = Option<toml::Spanned<[Real; 2]>>;
 
-    fn toml_error(&self, e: &toml::de::Error) -> GridError {
-        let (line, column) = e.span().map_or((1, 1), |s| self.line_column(s.start));
-        GridError::Toml {
-            source_name: self.source_name.to_string(),
-            line,
-            column,
-            message: e.message().trim_end().to_string(),
-        }
+impl Locator<'_> {
+    fn source_name(&self) -> String {
+        self.source.path.display().to_string()
     }
 
     fn field_error(&self, offset: usize, field: &'static str, reason: String) -> GridError {
-        let (line, column) = self.line_column(offset);
+        let (line, column) = self.source.line_column(offset);
         GridError::InvalidMapField {
-            source_name: self.source_name.to_string(),
+            source_name: self.source_name(),
             line,
             column,
             field,
@@ -529,178 +515,29 @@ impl Locator<'_> {
         }
     }
 
+    fn unknown_kind(&self, offset: usize, kind: String) -> GridError {
+        let (line, column) = self.source.line_column(offset);
+        GridError::UnknownShapeKind {
+            source_name: self.source_name(),
+            line,
+            column,
+            kind,
+        }
+    }
+
     fn build(&self, raw: RawMap) -> Result<Map, GridError> {
         let _ = raw.description;
-        let resolution = raw.resolution.as_ref().map_or(1.0, |s| *s.get_ref());
-        if let Some(s) = &raw.resolution
-            && !(resolution.is_finite() && resolution > 0.0)
-        {
-            return Err(self.field_error(
-                s.span().start,
-                "resolution",
-                format!("must be a positive number of metres, got {resolution}"),
-            ));
-        }
-        let origin = raw.origin.as_ref().map_or([0.0, 0.0], |s| *s.get_ref());
-        if let Some(s) = &raw.origin
-            && !origin.iter().all(|v| v.is_finite())
-        {
-            return Err(self.field_error(s.span().start, "origin", "must be finite".into()));
-        }
-        let (width, height) = match (&raw.width, &raw.height, &raw.size) {
-            (Some(w), Some(h), None) => (*w.get_ref(), *h.get_ref()),
-            (None, None, Some(size)) => {
-                let cells = |m: Real| -> Option<u32> {
-                    let c = m / resolution;
-                    let n = c.round();
-                    (m.is_finite()
-                        && n >= 1.0
-                        && (c - n).abs() <= 1e-9 * n.max(1.0)
-                        && n <= u32::MAX as Real)
-                        .then_some(n as u32)
-                };
-                let [sw, sh] = *size.get_ref();
-                match (cells(sw), cells(sh)) {
-                    (Some(w), Some(h)) => (w, h),
-                    _ => {
-                        return Err(self.field_error(
-                            size.span().start,
-                            "size",
-                            format!(
-                                "[{sw}, {sh}] m must be positive whole multiples of the resolution {resolution} m"
-                            ),
-                        ));
-                    }
-                }
-            }
-            (_, _, Some(size)) => {
-                return Err(self.field_error(
-                    size.span().start,
-                    "size",
-                    "give either size (metres) or width and height (cells), not both".into(),
-                ));
-            }
-            (w, h, None) => {
-                let at = w.as_ref().or(h.as_ref()).map_or(0, |s| s.span().start);
-                return Err(self.field_error(
-                    at,
-                    "width",
-                    "the map needs width and height (cells) or size (metres)".into(),
-                ));
-            }
-        };
-        let geometry = GridGeometry::with_max_cells(
-            Point::new(origin[0], origin[1]),
-            resolution,
-            width,
-            height,
-            raw.max_cells.unwrap_or(crate::DEFAULT_MAX_CELLS),
-        )?;
-        let radius =
-            |s: &Option<toml::Spanned<Real>>, field: &'static str| -> Result<Real, GridError> {
-                match s {
-                    None => Ok(0.0),
-                    Some(s) => {
-                        let v = *s.get_ref();
-                        if v.is_finite() && v >= 0.0 {
-                            Ok(v)
-                        } else {
-                            Err(self.field_error(
-                                s.span().start,
-                                field,
-                                format!("must be a finite number of metres >= 0, got {v}"),
-                            ))
-                        }
-                    }
-                }
-            };
-        let buffer = radius(&raw.buffer, "buffer")?;
-        let vehicle_radius = radius(&raw.vehicle_radius, "vehicle_radius")?;
-        let (lo, hi) = geometry.bounds();
-        let point = |s: &Option<toml::Spanned<[Real; 2]>>,
-                     field: &'static str|
-         -> Result<Option<Point>, GridError> {
-            let Some(s) = s else { return Ok(None) };
-            let [x, y] = *s.get_ref();
-            if !(x.is_finite() && y.is_finite()) {
-                return Err(self.field_error(s.span().start, field, "must be finite".into()));
-            }
-            if !(x > lo.x && x < hi.x && y > lo.y && y < hi.y) {
-                return Err(self.field_error(
-                    s.span().start,
-                    field,
-                    format!(
-                        "[{x}, {y}] lies outside the map ({}, {}) to ({}, {})",
-                        lo.x, lo.y, hi.x, hi.y
-                    ),
-                ));
-            }
-            Ok(Some(Point::new(x, y)))
-        };
-        let start = point(&raw.start, "start")?;
-        let goal = point(&raw.goal, "goal")?;
-        let mut obstacles = Vec::with_capacity(raw.obstacles.len());
-        for (index, spanned) in raw.obstacles.into_iter().enumerate() {
-            let at = spanned.span().start;
-            let table = spanned.into_inner();
-            let kind = match table.get("kind") {
-                Some(toml::Value::String(k)) => k.clone(),
-                Some(other) => {
-                    let (line, column) = self.line_column(at);
-                    return Err(GridError::UnknownShapeKind {
-                        source_name: self.source_name.to_string(),
-                        line,
-                        column,
-                        kind: other.to_string(),
-                    });
-                }
-                None => {
-                    return Err(self.field_error(
-                        at,
-                        "kind",
-                        format!(
-                            "obstacle {index} has no kind; expected one of {}",
-                            OBSTACLE_KINDS.join(", ")
-                        ),
-                    ));
-                }
-            };
-            if !OBSTACLE_KINDS.contains(&kind.as_str()) {
-                let (line, column) = self.line_column(at);
-                return Err(GridError::UnknownShapeKind {
-                    source_name: self.source_name.to_string(),
-                    line,
-                    column,
-                    kind,
-                });
-            }
-            let obstacle: Obstacle =
-                toml::Value::Table(table)
-                    .try_into()
-                    .map_err(|e: toml::de::Error| {
-                        let (line, column) = self.line_column(at);
-                        GridError::Toml {
-                            source_name: self.source_name.to_string(),
-                            line,
-                            column,
-                            message: format!(
-                                "obstacle {index} ({kind}): {}",
-                                e.message().trim_end()
-                            ),
-                        }
-                    })?;
-            obstacle.validate().map_err(|source| {
-                let (line, column) = self.line_column(at);
-                GridError::InvalidObstacle {
-                    source_name: self.source_name.to_string(),
-                    line,
-                    column,
-                    index,
-                    source: Box::new(source),
-                }
-            })?;
-            obstacles.push(obstacle);
-        }
+        let geometry = self.geometry(&raw)?;
+        let buffer = self.radius(&raw.buffer, "buffer")?;
+        let vehicle_radius = self.radius(&raw.vehicle_radius, "vehicle_radius")?;
+        let start = self.point(&geometry, &raw.start, "start")?;
+        let goal = self.point(&geometry, &raw.goal, "goal")?;
+        let obstacles = raw
+            .obstacles
+            .into_iter()
+            .enumerate()
+            .map(|(index, spanned)| self.obstacle(index, spanned))
+            .collect::<Result<Vec<_>, _>>()?;
         let mut map = Map::new(geometry, obstacles, buffer, vehicle_radius)?;
         map.name = raw.name;
         map.start = start;
@@ -718,5 +555,172 @@ impl Locator<'_> {
             })
             .collect();
         Ok(map)
+    }
+
+    /// The grid geometry from `resolution`, `origin` and either `width` and `height` or
+    /// `size`.
+    fn geometry(&self, raw: &RawMap) -> Result<GridGeometry, GridError> {
+        let resolution = raw.resolution.as_ref().map_or(1.0, |s| *s.get_ref());
+        if let Some(s) = &raw.resolution
+            && !(resolution.is_finite() && resolution > 0.0)
+        {
+            return Err(self.field_error(
+                s.span().start,
+                "resolution",
+                format!("must be a positive number of metres, got {resolution}"),
+            ));
+        }
+        let origin = raw.origin.as_ref().map_or([0.0, 0.0], |s| *s.get_ref());
+        if let Some(s) = &raw.origin
+            && !origin.iter().all(|v| v.is_finite())
+        {
+            return Err(self.field_error(s.span().start, "origin", "must be finite".into()));
+        }
+        let (width, height) = self.cells(raw, resolution)?;
+        GridGeometry::with_max_cells(
+            Point::new(origin[0], origin[1]),
+            resolution,
+            width,
+            height,
+            raw.max_cells.unwrap_or(crate::DEFAULT_MAX_CELLS),
+        )
+    }
+
+    /// Width and height in cells: given, or `size` in metres divided by the resolution.
+    fn cells(&self, raw: &RawMap, resolution: Real) -> Result<(u32, u32), GridError> {
+        match (&raw.width, &raw.height, &raw.size) {
+            (Some(w), Some(h), None) => Ok((*w.get_ref(), *h.get_ref())),
+            (None, None, Some(size)) => {
+                let cells = |m: Real| -> Option<u32> {
+                    let c = m / resolution;
+                    let n = c.round();
+                    (m.is_finite()
+                        && n >= 1.0
+                        && (c - n).abs() <= 1e-9 * n.max(1.0)
+                        && n <= u32::MAX as Real)
+                        .then_some(n as u32)
+                };
+                let [sw, sh] = *size.get_ref();
+                match (cells(sw), cells(sh)) {
+                    (Some(w), Some(h)) => Ok((w, h)),
+                    _ => Err(self.field_error(
+                        size.span().start,
+                        "size",
+                        format!(
+                            "[{sw}, {sh}] m must be positive whole multiples of the resolution {resolution} m"
+                        ),
+                    )),
+                }
+            }
+            (_, _, Some(size)) => Err(self.field_error(
+                size.span().start,
+                "size",
+                "give either size (metres) or width and height (cells), not both".into(),
+            )),
+            (w, h, None) => {
+                let at = w.as_ref().or(h.as_ref()).map_or(0, |s| s.span().start);
+                Err(self.field_error(
+                    at,
+                    "width",
+                    "the map needs width and height (cells) or size (metres)".into(),
+                ))
+            }
+        }
+    }
+
+    /// A buffer or radius: 0 when absent, else finite and non-negative.
+    fn radius(
+        &self,
+        value: &Option<toml::Spanned<Real>>,
+        field: &'static str,
+    ) -> Result<Real, GridError> {
+        let Some(s) = value else { return Ok(0.0) };
+        let v = *s.get_ref();
+        if v.is_finite() && v >= 0.0 {
+            Ok(v)
+        } else {
+            Err(self.field_error(
+                s.span().start,
+                field,
+                format!("must be a finite number of metres >= 0, got {v}"),
+            ))
+        }
+    }
+
+    /// A start or goal: absent, or finite and strictly inside the map.
+    fn point(
+        &self,
+        geometry: &GridGeometry,
+        value: &SpannedPoint,
+        field: &'static str,
+    ) -> Result<Option<Point>, GridError> {
+        let Some(s) = value else { return Ok(None) };
+        let (lo, hi) = geometry.bounds();
+        let [x, y] = *s.get_ref();
+        if !(x.is_finite() && y.is_finite()) {
+            return Err(self.field_error(s.span().start, field, "must be finite".into()));
+        }
+        if !(x > lo.x && x < hi.x && y > lo.y && y < hi.y) {
+            return Err(self.field_error(
+                s.span().start,
+                field,
+                format!(
+                    "[{x}, {y}] lies outside the map ({}, {}) to ({}, {})",
+                    lo.x, lo.y, hi.x, hi.y
+                ),
+            ));
+        }
+        Ok(Some(Point::new(x, y)))
+    }
+
+    /// Obstacle `index` of the `[[obstacles]]` array: a known kind that deserializes and
+    /// validates.
+    fn obstacle(
+        &self,
+        index: usize,
+        spanned: toml::Spanned<toml::Table>,
+    ) -> Result<Obstacle, GridError> {
+        let at = spanned.span().start;
+        let table = spanned.into_inner();
+        let kind = match table.get("kind") {
+            Some(toml::Value::String(k)) => k.clone(),
+            Some(other) => return Err(self.unknown_kind(at, other.to_string())),
+            None => {
+                return Err(self.field_error(
+                    at,
+                    "kind",
+                    format!(
+                        "obstacle {index} has no kind; expected one of {}",
+                        OBSTACLE_KINDS.join(", ")
+                    ),
+                ));
+            }
+        };
+        if !OBSTACLE_KINDS.contains(&kind.as_str()) {
+            return Err(self.unknown_kind(at, kind));
+        }
+        let (line, column) = self.source.line_column(at);
+        let obstacle: Obstacle =
+            toml::Value::Table(table)
+                .try_into()
+                .map_err(|e: toml::de::Error| GridError::Toml {
+                    source_name: self.source_name(),
+                    line,
+                    column,
+                    message: format!(
+                        "obstacle {index} ({kind}): {}",
+                        TomlSource::error_message(&e)
+                    ),
+                })?;
+        obstacle
+            .validate()
+            .map_err(|source| GridError::InvalidObstacle {
+                source_name: self.source_name(),
+                line,
+                column,
+                index,
+                source: Box::new(source),
+            })?;
+        Ok(obstacle)
     }
 }

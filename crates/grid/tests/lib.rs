@@ -11,3 +11,4 @@ mod map;
 mod movingai;
 mod ros;
 mod svg;
+mod toml_source;
