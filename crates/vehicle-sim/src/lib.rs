@@ -66,6 +66,7 @@
 #![deny(missing_docs)]
 
 mod battery;
+mod config;
 mod control;
 mod current;
 mod error;
@@ -76,12 +77,14 @@ mod layer;
 mod log;
 mod model;
 mod presets;
+mod replan;
 mod sensors;
 mod sim;
 mod survey;
 mod world;
 
 pub use battery::{Battery, BatteryParams, BatteryTransition};
+pub use config::{SimConfig, StartState};
 pub use control::{
     Autopilot, AutopilotParams, BangBangParams, HeadingControl, Pid, PidParams, allocate,
 };
@@ -103,13 +106,11 @@ pub use model::{
     ThrustCommand, VehicleModel, VehicleState,
 };
 pub use presets::VehicleConfig;
+pub use replan::{Detection, NoReplan, ReplanContext, ReplanHook, SensorKind};
 pub use sensors::{
     LidarParams, Mount, NavSensorParams, NoiseModel, PositionSensorParams, RangeReturn,
     RangeSensor, ScanScratch, UltrasonicParams, sensor_to_world,
 };
-pub use sim::{
-    Detection, EndReason, NoReplan, ReplanContext, ReplanHook, RunOutput, SensorKind, SimConfig,
-    Simulation, StartState,
-};
+pub use sim::{EndReason, RunOutput, Simulation};
 pub use survey::{LawnmowerParams, Survey, TurnStyle, lawnmower};
 pub use world::{BeamFan, RayHit, World};

@@ -1,14 +1,16 @@
 //! The mission-level simulation loop.
 
 use crate::battery::{Battery, BatteryTransition};
+use crate::config::{SimConfig, multiple};
 use crate::control::Autopilot;
-use crate::error::{SimError, finite, non_negative, positive};
+use crate::error::SimError;
 use crate::events::{Event, EventKind, FaultKind, FaultSpec, Thruster};
 use crate::guidance::{Guidance, GuidanceInput, Setpoint};
 use crate::layer::{DetectionLayer, NoLayer};
 use crate::log::{LogRecord, MeasuredRecord, SetpointRecord, TrajectoryLog};
 use crate::model::{ThrustCommand, VehicleModel, VehicleState};
 use crate::presets::VehicleConfig;
+use crate::replan::{Detection, NoReplan, ReplanContext, ReplanHook, SensorKind};
 use crate::sensors::{RangeReturn, RangeSensor, ScanScratch};
 use crate::world::World;
 use grid::{Point, Real, wrap_angle};
@@ -16,96 +18,6 @@ use rand::SeedableRng;
 use rand::rngs::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use std::ops::ControlFlow;
-
-/// The vehicle's state at launch.
-#[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct StartState {
-    /// East, m. Default: 0.
-    pub x: Real,
-    /// North, m. Default: 0.
-    pub y: Real,
-    /// Heading, radians CCW from east. Default: 0.
-    pub heading: Real,
-    /// Surge speed, m/s. Default: 0.
-    pub speed: Real,
-}
-
-/// Run settings.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct SimConfig {
-    /// Physics step, s. Default: 0.01.
-    pub dt: Real,
-    /// Guidance, autopilot and sensor period, s; a whole multiple of `dt`. Default: 0.1.
-    pub control_period: Real,
-    /// Log period, s; a whole multiple of `dt`. Default: 0.1.
-    pub log_period: Real,
-    /// The run stops at this time, s. Default: 600.
-    pub max_time: Real,
-    /// Seed of every noise source. Default: 0.
-    pub seed: u64,
-    /// Launch state. Default: at rest at the origin heading east.
-    pub start: StartState,
-    /// Stop the run at the first collision. Default: false.
-    pub end_on_collision: bool,
-    /// Stop the run when guidance finishes. Default: true (false keeps drifting to
-    /// `max_time`).
-    pub stop_when_finished: bool,
-}
-
-impl Default for SimConfig {
-    fn default() -> Self {
-        Self {
-            dt: 0.01,
-            control_period: 0.1,
-            log_period: 0.1,
-            max_time: 600.0,
-            seed: 0,
-            start: StartState::default(),
-            end_on_collision: false,
-            stop_when_finished: true,
-        }
-    }
-}
-
-/// Steps per period, if `period` is a whole multiple of `dt`.
-fn multiple(name: &str, period: Real, dt: Real) -> Result<u64, SimError> {
-    positive(name, period)?;
-    let k = (period / dt).round();
-    if k < 1.0 || ((k * dt) - period).abs() > 1e-9 * period.max(1.0) {
-        return Err(SimError::invalid(
-            name,
-            period,
-            &format!("must be a whole multiple of dt = {dt}"),
-        ));
-    }
-    Ok(k as u64)
-}
-
-impl SimConfig {
-    /// Checks the steps and times.
-    ///
-    /// # Errors
-    /// [`SimError::InvalidParameter`].
-    pub fn validate(&self) -> Result<(), SimError> {
-        positive("sim.dt", self.dt)?;
-        multiple("sim.control_period", self.control_period, self.dt)?;
-        multiple("sim.log_period", self.log_period, self.dt)?;
-        non_negative("sim.max_time", self.max_time)?;
-        if self.max_time / self.dt > 1e10 {
-            return Err(SimError::invalid(
-                "sim.max_time",
-                self.max_time,
-                "needs more than 1e10 steps; raise dt",
-            ));
-        }
-        finite("sim.start.x", self.start.x)?;
-        finite("sim.start.y", self.start.y)?;
-        finite("sim.start.heading", self.start.heading)?;
-        finite("sim.start.speed", self.start.speed)
-    }
-}
 
 /// Why a run ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -119,77 +31,6 @@ pub enum EndReason {
     BatteryDepleted,
     /// The vehicle hit an obstacle and `end_on_collision` was set.
     Collision,
-}
-
-/// Which sensor produced a detection.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum SensorKind {
-    /// The lidar.
-    Lidar,
-    /// An ultrasonic range finder.
-    Ultrasonic,
-}
-
-/// A range return placed in the world frame.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Detection {
-    /// World position from the *measured* pose (eq. 3.11), m.
-    pub position: Point,
-    /// Measured range, m.
-    pub range: Real,
-    /// Bearing in the sensor frame, rad.
-    pub bearing: Real,
-    /// The obstacle that caused it (simulation truth).
-    pub obstacle: usize,
-    /// The sensor.
-    pub sensor: SensorKind,
-}
-
-/// What the replan hook sees.
-#[derive(Debug)]
-#[non_exhaustive]
-pub struct ReplanContext<'a, L> {
-    /// Simulation time, s.
-    pub t: Real,
-    /// The measured navigation state.
-    pub nav: &'a GuidanceInput,
-    /// The detection layer after this scan's marks.
-    pub layer: &'a L,
-    /// Detections of this scan that changed the layer.
-    pub new_marks: &'a [Point],
-    /// Every detection of this scan.
-    pub detections: &'a [Detection],
-    /// Name of the guidance in charge.
-    pub guidance: &'a str,
-}
-
-/// Called when detections change the layer (the section 3.5 experiment: detect, update the
-/// map, replan, steer the new way). Return new guidance to replace the current one, or
-/// `None` to keep it. Closures `FnMut(&ReplanContext<L>) -> Option<Box<dyn Guidance>>`
-/// implement it.
-pub trait ReplanHook<L> {
-    /// Decide whether to replace the guidance.
-    fn replan(&mut self, ctx: &ReplanContext<'_, L>) -> Option<Box<dyn Guidance>>;
-}
-
-impl<L, F> ReplanHook<L> for F
-where
-    F: FnMut(&ReplanContext<'_, L>) -> Option<Box<dyn Guidance>>,
-{
-    fn replan(&mut self, ctx: &ReplanContext<'_, L>) -> Option<Box<dyn Guidance>> {
-        self(ctx)
-    }
-}
-
-/// A hook that never replans.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct NoReplan;
-
-impl<L> ReplanHook<L> for NoReplan {
-    fn replan(&mut self, _: &ReplanContext<'_, L>) -> Option<Box<dyn Guidance>> {
-        None
-    }
 }
 
 /// The result of a run.
