@@ -1,7 +1,8 @@
 //! The collision-checking interface planners query.
 
 use crate::shape::Solid;
-use crate::{GridError, Obstacle, Point, Real, Vector, na, parry};
+use crate::{GridError, Obstacle, ObstacleSet, Point, Real, Vector, na, parry};
+use std::sync::Arc;
 
 /// Free-space queries for a point vehicle (inflation already applied to the obstacles).
 ///
@@ -52,11 +53,13 @@ pub trait CollisionChecker {
 /// ```
 #[derive(Clone, Debug)]
 pub struct ShapeChecker {
-    solids: Vec<Solid>,
+    solids: Arc<[Solid]>,
     /// Each solid's bounding box grown by the inflation radius: a cheap reject test.
     boxes: Vec<(Point, Point)>,
     inflation: Real,
     bounds: (Point, Point),
+    /// The set the solids came from, when built by [`ShapeChecker::from_set`].
+    set: Option<ObstacleSet>,
 }
 
 fn check_bounds(bounds: (Point, Point)) -> Result<(), GridError> {
@@ -98,7 +101,34 @@ impl ShapeChecker {
             .iter()
             .map(Solid::from_obstacle)
             .collect::<Result<Vec<_>, _>>()?;
-        Self::from_solids(solids, inflation, bounds)
+        Self::from_solids(solids.into(), inflation, bounds)
+    }
+
+    /// A checker over the obstacles of `set` inflated by `inflation` metres inside `bounds`,
+    /// sharing the set's prepared shapes (nothing is converted or validated again). It
+    /// answers every query exactly as [`ShapeChecker::new`] over `set.obstacles()` does.
+    ///
+    /// ```
+    /// use grid::{CollisionChecker, Obstacle, ObstacleSet, Point, ShapeChecker};
+    /// let set = ObstacleSet::new(vec![Obstacle::Rectangle { min: [4.0, 4.0], max: [6.0, 6.0] }])?;
+    /// let bounds = (Point::new(0.0, 0.0), Point::new(10.0, 10.0));
+    /// let checker = ShapeChecker::from_set(set.clone(), 1.0, bounds)?;
+    /// assert!(!checker.point_free(Point::new(3.0, 5.0)));
+    /// assert_eq!(checker.distance_to_obstacles(Point::new(1.0, 5.0)), 3.0);
+    /// assert_eq!(checker.obstacle_set(), Some(&set));
+    /// # Ok::<(), grid::GridError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`GridError::InvalidInflation`], [`GridError::InvalidBounds`].
+    pub fn from_set(
+        set: ObstacleSet,
+        inflation: Real,
+        bounds: (Point, Point),
+    ) -> Result<Self, GridError> {
+        let mut checker = Self::from_solids(set.solids().clone(), inflation, bounds)?;
+        checker.set = Some(set);
+        Ok(checker)
     }
 
     /// A checker over parry shapes at their placements: balls, cuboids, convex polygons,
@@ -115,11 +145,11 @@ impl ShapeChecker {
         for (iso, shape) in shapes {
             Solid::from_parry(iso, shape.0.as_ref(), &mut solids)?;
         }
-        Self::from_solids(solids, inflation, bounds)
+        Self::from_solids(solids.into(), inflation, bounds)
     }
 
     pub(crate) fn from_solids(
-        solids: Vec<Solid>,
+        solids: Arc<[Solid]>,
         inflation: Real,
         bounds: (Point, Point),
     ) -> Result<Self, GridError> {
@@ -138,7 +168,13 @@ impl ShapeChecker {
             boxes,
             inflation,
             bounds,
+            set: None,
         })
+    }
+
+    /// The obstacle set this checker shares, if it was built by [`ShapeChecker::from_set`].
+    pub fn obstacle_set(&self) -> Option<&ObstacleSet> {
+        self.set.as_ref()
     }
 
     /// The inflation radius in metres.

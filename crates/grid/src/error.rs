@@ -164,6 +164,16 @@ pub enum GridError {
         #[source]
         source: Box<GridError>,
     },
+    /// An obstacle given to [`crate::ObstacleSet::new`] that fails validation or cannot
+    /// become a parry shape; the source says what is wrong. Fix or drop that obstacle.
+    #[error("obstacle {index} is invalid")]
+    InvalidSetObstacle {
+        /// 0-based position in the list given.
+        index: usize,
+        /// The obstacle's own error.
+        #[source]
+        source: Box<GridError>,
+    },
     /// A map file field with a value that parses but makes no sense (start outside the map,
     /// negative buffer, a size that is not a whole number of cells, ...).
     #[error("{source_name}:{line}:{column}: {field} {reason}")]

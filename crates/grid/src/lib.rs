@@ -6,6 +6,9 @@
 //! with its true obstacles, buffer, vehicle radius, start, goal and planner parameters) and
 //! the [`CollisionChecker`] trait that planners query, implemented exactly by
 //! [`OccupancyGrid`] (cells as closed squares) and by [`ShapeChecker`] (inflated shapes).
+//! An [`ObstacleSet`] holds obstacles with their parry shapes ([`PreparedShape`]) built once
+//! and shared, cheaply cloned, by the checker, the simulator's world and the closest point
+//! of approach.
 //! [`DistanceField`] is the exact Euclidean distance transform; [`LayeredGrid`] combines a
 //! static and a dynamic layer for replanning; [`svg::SvgMap`] draws it all. [`TomlSource`]
 //! turns TOML byte offsets into the line and column every loader's messages carry.
@@ -95,6 +98,7 @@ pub mod map;
 mod math;
 pub mod movingai;
 mod obstacle;
+mod obstacle_set;
 mod occupancy;
 mod predicates;
 pub mod raster;
@@ -113,5 +117,6 @@ pub use layers::{ChangeSet, LayeredGrid};
 pub use map::{Map, PlannerParams};
 pub use math::{Point, Real, Vector, na, parry};
 pub use obstacle::Obstacle;
+pub use obstacle_set::{ObstacleSet, PreparedShape};
 pub use occupancy::{CellState, OccupancyGrid};
 pub use toml_source::TomlSource;

@@ -194,3 +194,27 @@ proptest! {
         prop_assert!((dp - dn).abs() < 1e-9, "{} vs {}", dp, dn);
     }
 }
+
+proptest! {
+    /// A checker sharing an obstacle set answers bit for bit as one built from the obstacles.
+    #[test]
+    fn from_set_matches_new(obs in proptest::collection::vec(obstacle(), 1..4),
+                            r in 0.0..1.5f64,
+                            ax in -9.0..9.0f64, ay in -9.0..9.0f64, bx in -9.0..9.0f64, by in -9.0..9.0f64) {
+        let set = grid::ObstacleSet::new(obs.clone()).unwrap();
+        let s = ShapeChecker::from_set(set.clone(), r, bounds()).unwrap();
+        let n = ShapeChecker::new(&obs, r, bounds()).unwrap();
+        let (a, b) = (Point::new(ax, ay), Point::new(bx, by));
+        prop_assert_eq!(s.len(), n.len());
+        prop_assert_eq!(s.point_free(a), n.point_free(a));
+        prop_assert_eq!(s.segment_free(a, b), n.segment_free(a, b));
+        prop_assert_eq!(s.clearance(a).map(f64::to_bits), n.clearance(a).map(f64::to_bits));
+        prop_assert_eq!(s.distance_to_obstacles(a).to_bits(), n.distance_to_obstacles(a).to_bits());
+        prop_assert_eq!(
+            s.path_distance_to_obstacles(&[a, b]).to_bits(),
+            n.path_distance_to_obstacles(&[a, b]).to_bits()
+        );
+        prop_assert_eq!(s.obstacle_set(), Some(&set));
+        prop_assert!(n.obstacle_set().is_none());
+    }
+}

@@ -9,6 +9,7 @@ mod layers;
 mod los;
 mod map;
 mod movingai;
+mod obstacle_set;
 mod ros;
 mod svg;
 mod toml_source;
