@@ -1,9 +1,9 @@
 //! `perform-cli run SCENARIO.toml`: plan, simulate and score every autonomy of a scenario.
 
-use crate::exit::{Failure, Outcome, bad_input, evaluation};
+use crate::exit::{Outcome, bad_input, evaluation};
 use clap::Args;
 use perform::evaluate::ItemScore;
-use perform::report::write_outputs;
+use perform::report::{report_json, write_outputs};
 use perform::{MetricValue, RunOptions, RunSet, Scenario, Score};
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -44,13 +44,9 @@ pub fn run(args: RunArgs) -> Outcome {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(perform::figures::slug(&scenario.name)));
-    let (report, files) =
-        write_outputs(&scenario, &set, &out, !args.no_figures).map_err(evaluation)?;
+    let files = write_outputs(&scenario, &set, &out, !args.no_figures).map_err(evaluation)?;
     if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&report).map_err(|e| Failure::Evaluation(e.into()))?
-        );
+        println!("{}", report_json(&set).map_err(evaluation)?);
     } else {
         print!("{}", tables(&scenario, &set));
         println!(
@@ -170,8 +166,8 @@ pub fn tables(scenario: &Scenario, set: &RunSet) -> String {
         for sc in r
             .tasks
             .iter()
-            .filter_map(|t| t.score.as_ref())
-            .chain(r.objectives.iter().filter_map(|o| o.score.as_ref()))
+            .filter_map(|t| t.scoring.as_ref())
+            .chain(r.objectives.iter().filter_map(|o| o.scoring.as_ref()))
         {
             item_rows("", sc, &mut rows);
         }
@@ -190,8 +186,8 @@ pub fn tables(scenario: &Scenario, set: &RunSet) -> String {
             for sc in r
                 .tasks
                 .iter()
-                .filter_map(|t| t.score.as_ref())
-                .chain(r.objectives.iter().filter_map(|o| o.score.as_ref()))
+                .filter_map(|t| t.scoring.as_ref())
+                .chain(r.objectives.iter().filter_map(|o| o.scoring.as_ref()))
             {
                 item_rows("", sc, &mut items);
             }

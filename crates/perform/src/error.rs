@@ -108,6 +108,35 @@ pub enum PerformError {
         #[source]
         source: planners::PlanError,
     },
+    /// A planner could not be built from its registry name and parameters: an unknown
+    /// name, an unknown parameter or a value out of range; the source lists what is known.
+    #[error("{context}")]
+    Registry {
+        /// Which autonomy or study entry asked for it.
+        context: String,
+        /// The registry's error.
+        #[source]
+        source: planners::registry::RegistryError,
+    },
+    /// A task or objective could not be scored (a bound metric missing, no rule firing);
+    /// the source says why.
+    #[error("{item}")]
+    Scoring {
+        /// The item, e.g. `task "transit"`, or `the mission roll-up`.
+        item: String,
+        /// What went wrong.
+        #[source]
+        source: Box<PerformError>,
+    },
+    /// A task of a run failed; the source says how.
+    #[error("task {task:?}")]
+    Task {
+        /// The task's name.
+        task: String,
+        /// What went wrong.
+        #[source]
+        source: Box<PerformError>,
+    },
     /// The simulation rejected its configuration or failed while running (a guidance
     /// route with too few points, a vehicle configuration out of range).
     #[error("{context}")]
@@ -210,4 +239,16 @@ fn location(path: &std::path::Path, line: usize, column: usize) -> String {
         (l, 0) => format!("{}:{l}", path.display()),
         (l, c) => format!("{}:{l}:{c}", path.display()),
     }
+}
+
+/// `e` and its sources, joined by `": "`: the one-line form a report or a table shows.
+pub(crate) fn chain(e: &dyn std::error::Error) -> String {
+    let mut s = e.to_string();
+    let mut cur = e.source();
+    while let Some(c) = cur {
+        s.push_str(": ");
+        s.push_str(&c.to_string());
+        cur = c.source();
+    }
+    s
 }

@@ -16,7 +16,7 @@ use std::collections::BTreeMap;
 pub type Metrics = BTreeMap<String, MetricValue>;
 
 /// One fuzzy input as evaluated.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, schemars::JsonSchema)]
 pub struct InputValue {
     /// The fuzzy system's input.
     pub input: String,
@@ -30,25 +30,47 @@ pub struct InputValue {
 }
 
 /// The scored result of one item, with its subtasks'.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+///
+/// In the report (`scoring`) it is `{method, score, inputs, subtasks}`, each subtask with its
+/// `name` too; the item's own name and weight are where the item is.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, schemars::JsonSchema)]
 pub struct ItemScore {
     /// The item's name.
+    #[serde(skip)]
     pub name: String,
     /// Its weight among its siblings as given (`None`: equal weights).
+    #[serde(skip)]
     pub weight: Option<f64>,
     /// How it was scored: `"fis:<system>"`, `"binary:<metric>"`, `"prior"` or `"subtasks"`.
     pub method: String,
     /// The score.
     pub score: Score,
     /// The fuzzy inputs, for a fuzzy score.
-    #[serde(skip_serializing_if = "Vec::is_empty")]
     pub inputs: Vec<InputValue>,
     /// Subtask results (their roll-up is this item's score).
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[serde(serialize_with = "named_subtasks")]
+    #[schemars(with = "Vec<SubtaskScore<'static>>")]
     pub subtasks: Vec<ItemScore>,
     /// The aggregated output set of a fuzzy score (x, lower, upper), for figures.
     #[serde(skip)]
     pub output_set: Option<it2fuzzy::AggregatedSet>,
+}
+
+/// A subtask's [`ItemScore`] in the report: its name and how it was scored.
+#[derive(Debug, serde::Serialize, schemars::JsonSchema)]
+pub struct SubtaskScore<'a> {
+    /// The subtask's name.
+    pub name: &'a str,
+    /// How it was scored.
+    #[serde(flatten)]
+    pub scoring: &'a ItemScore,
+}
+
+fn named_subtasks<S: serde::Serializer>(subs: &[ItemScore], s: S) -> Result<S::Ok, S::Error> {
+    s.collect_seq(subs.iter().map(|c| SubtaskScore {
+        name: &c.name,
+        scoring: c,
+    }))
 }
 
 /// The crisp value of a linguistic term for a fuzzy input: the centre of the set's
@@ -98,7 +120,9 @@ fn input_crisp(
     }
 }
 
-/// Scores `item` from `metrics` (its own given values are layered on top by the caller).
+/// Scores `item` from `metrics`, which already hold the item's given values (the run
+/// merges them once, measured values first, then the item's, then the autonomy's); each
+/// subtask is scored on these with its own given values on top.
 ///
 /// # Errors
 /// [`PerformError::MetricUnavailable`] when a bound metric has no value,
@@ -108,13 +132,16 @@ pub fn score_item(
     metrics: &Metrics,
     policy: WeightPolicy,
 ) -> Result<ItemScore, PerformError> {
-    let mut own = metrics.clone();
-    own.extend(item.given.iter().map(|(k, v)| (k.clone(), v.clone())));
+    let own = metrics;
     if !item.subtasks.is_empty() {
         let subtasks = item
             .subtasks
             .iter()
-            .map(|s| score_item(s, &own, policy))
+            .map(|s| {
+                let mut with_given = own.clone();
+                with_given.extend(s.given.iter().map(|(k, v)| (k.clone(), v.clone())));
+                score_item(s, &with_given, policy)
+            })
             .collect::<Result<Vec<_>, _>>()?;
         let node = ScoreNode::group(item.name.clone(), 1.0, sub_nodes(&subtasks));
         // Warnings about these weights are raised again, with the full path, by the

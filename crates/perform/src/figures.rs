@@ -7,7 +7,7 @@
 //! Drawings are deterministic: the same inputs give the same bytes.
 
 use crate::evaluate::ItemScore;
-use crate::run::{RunResult, RunSet};
+use crate::result::{RunResult, RunSet};
 use crate::scenario::{ScoreSpec, ScoredItem};
 use crate::{PerformError, Scenario};
 use grid::Point;
@@ -409,8 +409,8 @@ pub fn paths_figure(scenario: &Scenario, set: &RunSet, instance: u32) -> Option<
             fig = fig.path(&pts, &style);
         }
         for t in &run.tasks {
-            if t.planned.len() >= 2 {
-                let pts: Vec<Point> = t.planned.iter().map(|p| Point::new(p[0], p[1])).collect();
+            if t.planned_path.len() >= 2 {
+                let pts: Vec<Point> = t.planned_path.iter().map(|p| Point::new(p[0], p[1])).collect();
                 let style = PathStyle {
                     dashed: true,
                     width: 1.0,
@@ -510,8 +510,8 @@ fn find_result<'a>(run: &'a RunResult, path: &str) -> Option<&'a ItemScore> {
     let mut cur = run
         .tasks
         .iter()
-        .filter_map(|t| t.score.as_ref())
-        .chain(run.objectives.iter().filter_map(|o| o.score.as_ref()))
+        .filter_map(|t| t.scoring.as_ref())
+        .chain(run.objectives.iter().filter_map(|o| o.scoring.as_ref()))
         .find(|s| s.name == first)?;
     for p in parts {
         cur = cur.subtasks.iter().find(|s| s.name == p)?;

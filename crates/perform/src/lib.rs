@@ -92,13 +92,18 @@ mod error;
 pub mod evaluate;
 mod event;
 pub mod figures;
+mod fly;
+pub mod instance;
+mod logged;
 pub mod metrics;
 pub mod mission;
 mod param;
 pub mod report;
+pub mod result;
 pub mod run;
 pub mod scenario;
 mod score;
+mod scoring;
 mod sha256;
 mod track;
 
@@ -107,9 +112,11 @@ pub use event::RunEvent;
 pub use metrics::{Metric, MetricValue};
 pub use mission::{Mission, MissionNode, Task, TaskKind, TaskSignature, Transition};
 pub use param::{Param, ParamSampler, derive_seed};
-pub use run::{
-    LogScore, RunOptions, RunResult, RunSet, read_track, run, score_track, track_from_log,
+pub use logged::{LogScore, read_track, score_track};
+pub use result::{
+    ObjectiveResult, RunError, RunResult, RunSet, RunStatus, SegmentEnd, TaskResult,
 };
+pub use run::{RunOptions, run, track_from_log};
 pub use scenario::Scenario;
 pub use score::{
     RollUp, RollUpWarning, RolledNode, SCORE_MAX, SCORE_MIN, Score, ScoreNode, ScoreNodeKind,

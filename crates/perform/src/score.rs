@@ -30,7 +30,7 @@ pub const WEIGHT_SUM_TOLERANCE: f64 = 1e-9;
 /// A score with its uncertainty interval: `lower <= crisp <= upper`, all finite.
 ///
 /// In JSON: `{"lower": L, "upper": U, "crisp": Y}`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Score {
     /// Lower end of the interval (the type-reduced `cL` for a fuzzy score).
     pub lower: f64,
@@ -143,7 +143,7 @@ impl std::fmt::Display for Score {
 }
 
 /// How a group treats weights that do not sum to 1.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum WeightPolicy {
     /// Divide each weight by the group's sum and report a [`RollUpWarning`]. The default.
@@ -233,7 +233,7 @@ pub struct RollUp {
 }
 
 /// One node's result in a [`RollUp`].
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct RolledNode {
     /// The node's name.
     pub name: String,

@@ -1,7 +1,7 @@
 //! The run pipeline on small scenarios: detection and replanning, event transitions,
 //! parameters, station keeping and docking, reproducibility.
 
-use perform::run::SegmentEnd;
+use perform::SegmentEnd;
 use perform::{MetricValue, RunOptions, RunSet, Scenario, run};
 use std::path::Path;
 
@@ -60,14 +60,14 @@ fn an_unknown_obstacle_is_detected_and_avoided_by_replanning() {
     assert_eq!(t.end, Some(SegmentEnd::TaskComplete));
     assert!(t.replans >= 1, "{}", t.replans);
     // The first plan went straight through the unknown obstacle; the flown path did not.
-    let through = t.planned.windows(2).any(|w| {
+    let through = t.planned_path.windows(2).any(|w| {
         let (a, b) = (
             grid::Point::new(w[0][0], w[0][1]),
             grid::Point::new(w[1][0], w[1][1]),
         );
         perform::metrics::point_segment_distance(grid::Point::new(10.0, 6.0), a, b) < 1.0
     });
-    assert!(through, "{:?}", t.planned);
+    assert!(through, "{:?}", t.planned_path);
     let cpa = num(&t.metrics, "cpa");
     assert!(cpa > 0.2, "cpa {cpa}");
     assert!(num(&t.metrics, "total_distance") > 17.0);
@@ -105,7 +105,7 @@ fn the_same_seed_gives_bit_identical_logs() {
     .unwrap();
     assert_eq!(c.seed, 99);
     // RRT's tree, and so its path, depends on the seed.
-    assert_ne!(a.runs[0].tasks[0].planned, c.runs[0].tasks[0].planned);
+    assert_ne!(a.runs[0].tasks[0].planned_path, c.runs[0].tasks[0].planned_path);
 }
 
 #[test]
@@ -200,7 +200,7 @@ goal = [1.0, 6.0]
         r.warnings
     );
     // The binary task failed: 0.
-    assert_eq!(r.tasks[0].score.as_ref().unwrap().score.crisp, 0.0);
+    assert_eq!(r.tasks[0].score.unwrap().crisp, 0.0);
     assert_eq!(r.mission.unwrap().crisp, 0.0);
 }
 
@@ -238,7 +238,7 @@ capture_radius = 0.3
     let radius = num(&hold.metrics, "station_keeping_radius");
     assert!(radius <= 2.0 + 1e-9 && radius > 0.0, "{radius}");
     assert!(num(&hold.metrics, "duration") >= 20.0);
-    let score = hold.score.as_ref().unwrap().score;
+    let score = hold.score.unwrap();
     assert!(score.crisp > 7.0, "{score:?}");
     let dock = &r.tasks[1];
     let t = num(&dock.metrics, "docking_time");

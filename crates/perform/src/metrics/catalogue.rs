@@ -88,7 +88,7 @@ impl Serialize for Metric {
 }
 
 /// A metric's value: a number, a boolean outcome or a linguistic term.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 #[serde(untagged)]
 pub enum MetricValue {
     /// A number in the metric's unit.

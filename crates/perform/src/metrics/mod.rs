@@ -37,6 +37,7 @@
 //!   truth), and its time since the task started.
 
 mod catalogue;
+pub mod extract;
 
 pub use catalogue::{Metric, MetricValue};
 

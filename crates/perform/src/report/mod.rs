@@ -1,6 +1,11 @@
-//! The outputs of a run: `report.json`, per-run trajectory CSVs, sweep CSVs and figures.
+//! The outputs of a run: `report.json`, per-run trajectory CSVs, score and metric CSVs and
+//! figures.
 //!
-//! # `report.json` (schema version 1)
+//! # `report.json`
+//!
+//! The report is [`RunSet`] serialised: the types in [`crate::result`] are its schema, and
+//! [`schema()`] generates the JSON Schema from them (committed as
+//! `crates/perform/report.schema.json`). Schema version [`REPORT_SCHEMA_VERSION`]:
 //!
 //! ```json
 //! {
@@ -23,6 +28,7 @@
 //!       "given": [],                   // metrics the test engineer gave
 //!       "score": { "lower": 7.9, "upper": 8.6, "crisp": 8.25 },   // null if not scored
 //!       "scoring": { "method": "fis:case-study-1-5set",
+//!                    "score": { ... },
 //!                    "inputs": [{ "input": "distance", "metric": "total_distance",
 //!                                 "value": 19.3, "crisp": 19.3 }],
 //!                    "subtasks": [] },
@@ -39,7 +45,7 @@
 //! ```
 //!
 //! Metric values are numbers, booleans or linguistic terms (strings); their units are those
-//! of [`crate::scenario::METRICS`].
+//! of the [`crate::Metric`] catalogue.
 //!
 //! # CSV files
 //!
@@ -47,116 +53,30 @@
 //!   format (columns `t, x, y, heading_rad, heading_compass_deg, speed, surge, sway, yaw_rate,
 //!   battery, energy_wh, meas_x, meas_y, meas_heading_rad, meas_speed, meas_valid, cmd_port,
 //!   cmd_starboard, thrust_port, thrust_starboard, des_heading_rad, des_speed, events`; see
-//!   `vehicle_sim::log`). `perform-cli score` reads it back.
+//!   [`vehicle_sim::TrajectoryLog`]). `perform-cli score` reads it back.
 //! - `scores.csv`: one row per scored item and run: `instance, autonomy, item, method, lower,
 //!   upper, crisp`; items are tasks, objectives, subtasks (`task/subtask`) and the mission
 //!   (`item` = the mission name, `method` = `mission`).
 //! - `metrics.csv`: one row per metric and task: `instance, autonomy, task, metric, value,
 //!   given` (`given` is 1 for a value the test engineer gave).
+//!
+//! Every file is written to a temporary name in its directory and renamed into place, so
+//! it appears complete or not at all.
+
+mod schema;
+
+pub use crate::result::REPORT_SCHEMA_VERSION;
+pub use schema::schema;
 
 use crate::evaluate::ItemScore;
 use crate::figures::{Figure, all_figures, slug};
-use crate::run::{RunResult, RunSet};
+use crate::result::{RunResult, RunSet};
 use crate::{MetricValue, PerformError, Scenario};
-use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 
-/// Version of the `report.json` layout above.
-pub const REPORT_SCHEMA_VERSION: u32 = 1;
-
-fn scoring_json(s: &ItemScore) -> Value {
-    json!({
-        "method": s.method,
-        "score": s.score,
-        "inputs": s.inputs,
-        "subtasks": s.subtasks.iter().map(|c| {
-            let mut v = scoring_json(c);
-            v["name"] = json!(c.name);
-            v
-        }).collect::<Vec<_>>(),
-    })
-}
-
-/// The relative path of run `index`'s trajectory CSV.
+/// The relative path of a run's trajectory CSV: `runs/<instance>-<autonomy slug>.csv`.
 pub fn trajectory_name(run: &RunResult) -> String {
     format!("runs/{}-{}.csv", run.instance, slug(&run.autonomy))
-}
-
-/// The report as JSON (see the module docs); `with_csv` says whether trajectory CSVs are
-/// (or will be) written next to it.
-pub fn report_json(scenario: &Scenario, set: &RunSet, with_csv: bool) -> Value {
-    let runs: Vec<Value> = set
-        .runs
-        .iter()
-        .map(|r| {
-            let tasks: Vec<Value> = r
-                .tasks
-                .iter()
-                .map(|t| {
-                    json!({
-                        "name": t.name,
-                        "kind": t.kind,
-                        "reached": t.reached,
-                        "flown": t.flown,
-                        "start_time": t.start_time,
-                        "end_time": t.end_time,
-                        "end": t.end,
-                        "next_event": t.next_event,
-                        "replans": t.replans,
-                        "metrics": t.metrics,
-                        "given": t.given,
-                        "score": t.score.as_ref().map(|s| s.score),
-                        "scoring": t.score.as_ref().map(scoring_json),
-                        "planned_path": t.planned,
-                    })
-                })
-                .collect();
-            let objectives: Vec<Value> = r
-                .objectives
-                .iter()
-                .map(|o| {
-                    json!({
-                        "name": o.name,
-                        "metrics": o.metrics,
-                        "given": o.given,
-                        "score": o.score.as_ref().map(|s| s.score),
-                        "scoring": o.score.as_ref().map(scoring_json),
-                    })
-                })
-                .collect();
-            json!({
-                "instance": r.instance,
-                "instance_seed": r.instance_seed,
-                "parameters": r.parameters,
-                "autonomy": r.autonomy,
-                "planner": r.planner,
-                "planner_params": r.planner_params,
-                "status": if r.error.is_none() { "ok" } else { "failed" },
-                "error": r.error,
-                "trajectory_csv": (with_csv && r.log.is_some()).then(|| trajectory_name(r)),
-                "tasks": tasks,
-                "objectives": objectives,
-                "mission": r.mission,
-                "score_tree": r.score_tree,
-                "warnings": r.warnings,
-            })
-        })
-        .collect();
-    json!({
-        "schema_version": REPORT_SCHEMA_VERSION,
-        "tool": { "name": "perform", "version": env!("CARGO_PKG_VERSION") },
-        "scenario": {
-            "name": scenario.name,
-            "mission": scenario.mission.name(),
-            "path": scenario.path.display().to_string(),
-            "hash": format!("sha256:{}", scenario.hash),
-            "description": scenario.description,
-        },
-        "seed": set.seed,
-        "fast": set.fast,
-        "weight_policy": scenario.weight_policy,
-        "runs": runs,
-    })
 }
 
 fn csv_field(s: &str) -> String {
@@ -193,8 +113,8 @@ pub fn scores_csv(scenario: &Scenario, set: &RunSet) -> String {
         for s in r
             .tasks
             .iter()
-            .filter_map(|t| t.score.as_ref())
-            .chain(r.objectives.iter().filter_map(|o| o.score.as_ref()))
+            .filter_map(|t| t.scoring.as_ref())
+            .chain(r.objectives.iter().filter_map(|o| o.scoring.as_ref()))
         {
             rows("", s, r.instance, &r.autonomy, &mut out);
         }
@@ -244,6 +164,17 @@ pub fn metrics_csv(set: &RunSet) -> String {
     out
 }
 
+/// `report.json`'s text: the run set, pretty-printed.
+///
+/// # Errors
+/// [`PerformError::Io`] if serialisation fails (it does not for finite values).
+pub fn report_json(set: &RunSet) -> Result<String, PerformError> {
+    serde_json::to_string_pretty(set).map_err(|e| PerformError::Io {
+        path: PathBuf::from("report.json"),
+        source: std::io::Error::other(e),
+    })
+}
+
 /// What [`write_outputs`] wrote.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct OutputFiles {
@@ -257,15 +188,42 @@ pub struct OutputFiles {
     pub figures: Vec<PathBuf>,
 }
 
-fn write(path: &Path, text: &str) -> Result<(), PerformError> {
-    std::fs::write(path, text).map_err(|source| PerformError::Io {
+/// Writes `path` through `write` on a temporary file beside it, renamed into place once
+/// complete.
+///
+/// # Errors
+/// [`PerformError::Io`] naming `path`.
+pub fn write_atomically(
+    path: &Path,
+    write: impl FnOnce(&Path) -> std::io::Result<()>,
+) -> Result<(), PerformError> {
+    let io = |source| PerformError::Io {
         path: path.to_path_buf(),
         source,
+    };
+    let name = path
+        .file_name()
+        .ok_or_else(|| io(std::io::Error::other("not a file path")))?;
+    let mut tmp_name = std::ffi::OsString::from(".");
+    tmp_name.push(name);
+    tmp_name.push(format!(".{}.tmp", std::process::id()));
+    let tmp = path.with_file_name(tmp_name);
+    if let Err(e) = write(&tmp) {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(io(e));
+    }
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        io(e)
     })
 }
 
+fn write_text(path: &Path, text: &str) -> Result<(), PerformError> {
+    write_atomically(path, |tmp| std::fs::write(tmp, text))
+}
+
 /// Writes `report.json`, the CSVs and (if `figures`) the SVG figures into `dir` (created if
-/// needed); returns the report and the files.
+/// needed).
 ///
 /// # Errors
 /// [`PerformError::Io`] if a file cannot be written; [`PerformError::Fuzzy`] from a figure.
@@ -274,19 +232,17 @@ pub fn write_outputs(
     set: &RunSet,
     dir: &Path,
     figures: bool,
-) -> Result<(Value, OutputFiles), PerformError> {
-    let io = |path: &Path| {
-        let path = path.to_path_buf();
-        move |source| PerformError::Io { path, source }
+) -> Result<OutputFiles, PerformError> {
+    let mkdir = |d: PathBuf| {
+        std::fs::create_dir_all(&d).map_err(|source| PerformError::Io { path: d, source })
     };
-    std::fs::create_dir_all(dir.join("runs")).map_err(io(dir))?;
+    mkdir(dir.join("runs"))?;
     let mut files = OutputFiles::default();
     for r in &set.runs {
-        if let Some(log) = &r.log {
-            let path = dir.join(trajectory_name(r));
-            log.write_csv_file(&path).map_err(|e| PerformError::Io {
-                path: path.clone(),
-                source: std::io::Error::other(e.to_string()),
+        if let (Some(log), Some(name)) = (&r.log, &r.trajectory_csv) {
+            let path = dir.join(name);
+            write_atomically(&path, |tmp| {
+                log.write_csv_file(tmp).map_err(std::io::Error::other)
             })?;
             files.trajectories.push(path);
         }
@@ -296,25 +252,20 @@ pub fn write_outputs(
         ("metrics.csv", metrics_csv(set)),
     ] {
         let path = dir.join(name);
-        write(&path, &text)?;
+        write_text(&path, &text)?;
         files.tables.push(path);
     }
     if figures {
-        std::fs::create_dir_all(dir.join("figures")).map_err(io(dir))?;
+        mkdir(dir.join("figures"))?;
         let figs: Vec<Figure> = all_figures(scenario, set, 41)?;
         for f in figs {
             let path = dir.join("figures").join(&f.name);
-            write(&path, &f.svg)?;
+            write_text(&path, &f.svg)?;
             files.figures.push(path);
         }
     }
-    let report = report_json(scenario, set, true);
     let path = dir.join("report.json");
-    let text = serde_json::to_string_pretty(&report).map_err(|e| PerformError::Io {
-        path: path.clone(),
-        source: std::io::Error::other(e),
-    })?;
-    write(&path, &text)?;
+    write_text(&path, &report_json(set)?)?;
     files.report = path;
-    Ok((report, files))
+    Ok(files)
 }

@@ -1,0 +1,134 @@
+//! Scoring logged runs (a vehicle-sim CSV or a MOOS-IvP `.alog`) as a task of a scenario.
+
+use crate::evaluate::{ItemScore, Metrics, score_item};
+use crate::instance::{Flight, Instance};
+use crate::metrics::extract::{Extraction, RunContext, SurveyLines, by_name, reference_path};
+use crate::scenario::{Scenario, ScoredItem};
+use crate::scoring::merge_given;
+use crate::{PerformError, Track};
+use std::path::Path;
+use vehicle_sim::TrajectoryLog;
+
+/// A logged run scored as one task or objective of a scenario.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct LogScore {
+    /// The task or objective.
+    pub item: String,
+    /// Metrics from the log (and given values on top).
+    pub metrics: Metrics,
+    /// Names of given metrics.
+    pub given: Vec<String>,
+    /// The score.
+    pub score: ItemScore,
+}
+
+impl LogScore {
+    /// Scores `spec` (named `item`) on the metrics of its log window.
+    fn new(item: &str, spec: &ScoredItem, window: &Metrics, scenario: &Scenario) -> Result<Self, PerformError> {
+        let (metrics, given) = merge_given(window, spec, None);
+        let score = score_item(spec, &metrics, scenario.weight_policy)?;
+        Ok(Self {
+            item: item.to_string(),
+            metrics,
+            given,
+            score,
+        })
+    }
+}
+
+/// Reads a logged run: a MOOS-IvP `.alog` (by extension) or a vehicle-sim CSV log.
+///
+/// # Errors
+/// [`PerformError::Io`], [`PerformError::Alog`] or [`PerformError::Csv`] naming the line and
+/// column; [`PerformError::InvalidTrack`].
+pub fn read_track(path: &Path, alog: &crate::alog::AlogTrackOptions) -> Result<Track, PerformError> {
+    let is_alog = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("alog"));
+    if is_alog {
+        return crate::alog::Alog::read(path)?.track(alog);
+    }
+    let log = TrajectoryLog::read_csv_file(path).map_err(|e| {
+        use vehicle_sim::LogError as L;
+        let line = match &e {
+            L::Csv { line, .. }
+            | L::MissingValue { line, .. }
+            | L::NotNumeric { line, .. }
+            | L::NanValue { line, .. }
+            | L::InfiniteValue { line, .. }
+            | L::NonMonotonicTime { line, .. }
+            | L::BadFlag { line, .. }
+            | L::BadEvents { line, .. } => *line as usize,
+            L::Io { .. } => {
+                return PerformError::Io {
+                    path: path.to_path_buf(),
+                    source: std::io::Error::other(crate::error::chain(&e)),
+                };
+            }
+            _ => 0,
+        };
+        PerformError::Csv {
+            source_name: path.display().to_string(),
+            line,
+            reason: crate::error::chain(&e),
+        }
+    })?;
+    if log.records.is_empty() {
+        return Err(PerformError::Csv {
+            source_name: path.display().to_string(),
+            line: 0,
+            reason: "the log has a header but no rows".into(),
+        });
+    }
+    crate::run::track_from_log(&log)
+}
+
+/// Scores `track` (a real or simulated run, e.g. from [`read_track`]) as the task or
+/// objective `item` of `scenario`: the task's geometry (ranges at their middle), the
+/// scenario's true obstacles and given values, and its fuzzy system.
+///
+/// The planned path of a route task is the straight route from the log's first position
+/// through the task's points; of a survey, the lawnmower from its first position.
+///
+/// # Errors
+/// [`PerformError::UnknownName`] listing the tasks and objectives if `item` is neither;
+/// metric and scoring errors as for a simulated run.
+pub fn score_track(scenario: &Scenario, item: &str, track: &Track) -> Result<LogScore, PerformError> {
+    let instance = Instance::nominal(scenario)?;
+    let ctx = RunContext::new(scenario, &instance)?;
+    if let Some((i, _)) = scenario.mission.task(item) {
+        let plan = &instance.tasks[i];
+        let reference = reference_path(plan, track.samples()[0].position, None);
+        let m = Extraction::task(&ctx, plan, &reference).measure(track)?;
+        return LogScore::new(item, &scenario.tasks[i].item, &by_name(m), scenario);
+    }
+    if let Some(o) = scenario.objectives.iter().find(|o| o.item.name == item) {
+        let mut lines = Vec::new();
+        let mut params = None;
+        for plan in &instance.tasks {
+            if let Flight::Survey(s) = &plan.flight {
+                lines.extend(s.survey.lines.iter().copied());
+                params.get_or_insert((s.line_tolerance, s.min_coverage));
+            }
+        }
+        let (tolerance, min_coverage) = params.unwrap_or((0.0, 1.0));
+        let survey = (!lines.is_empty()).then_some(SurveyLines {
+            lines: &lines,
+            tolerance,
+            min_coverage,
+        });
+        let m = Extraction::objective(&ctx, survey).measure(track)?;
+        return LogScore::new(item, &o.item, &by_name(m), scenario);
+    }
+    Err(PerformError::UnknownName {
+        what: "task or objective",
+        name: item.to_string(),
+        known: scenario
+            .mission
+            .tasks()
+            .iter()
+            .map(|t| t.name.clone())
+            .chain(scenario.objectives.iter().map(|o| o.item.name.clone()))
+            .collect(),
+    })
+}

@@ -1,0 +1,276 @@
+//! What a scenario run produced. These types are the report: [`RunSet`] serialises as
+//! `report.json` (see [`crate::report`] for the files and [`crate::report::schema`] for the
+//! JSON Schema generated from these types).
+
+use crate::evaluate::{ItemScore, Metrics};
+use crate::{PerformError, RolledNode, RunEvent, Score, WeightPolicy};
+use grid::Real;
+use schemars::JsonSchema;
+use serde::{Serialize, Serializer};
+use std::collections::BTreeMap;
+use std::fmt;
+use std::sync::Arc;
+use vehicle_sim::TrajectoryLog;
+
+/// Version of the `report.json` layout: [`RunSet`] and the types under it.
+pub const REPORT_SCHEMA_VERSION: u32 = 1;
+
+/// Everything a scenario run produced; serialised, it is `report.json`.
+#[derive(Clone, Debug, Serialize, JsonSchema)]
+pub struct RunSet {
+    /// The report layout's version, [`REPORT_SCHEMA_VERSION`].
+    pub schema_version: u32,
+    /// The tool that wrote the report.
+    pub tool: ToolInfo,
+    /// The scenario that was run.
+    pub scenario: ScenarioInfo,
+    /// The seed used (the scenario's, or `--seed`).
+    pub seed: u64,
+    /// Whether fast mode was on.
+    pub fast: bool,
+    /// How weights not summing to 1 were treated.
+    pub weight_policy: WeightPolicy,
+    /// One run per (instance, autonomy), instance-major.
+    pub runs: Vec<RunResult>,
+}
+
+impl RunSet {
+    /// Whether every run completed its evaluation.
+    pub fn all_ok(&self) -> bool {
+        self.runs.iter().all(|r| r.error.is_none())
+    }
+}
+
+/// The tool's name and version.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, JsonSchema)]
+pub struct ToolInfo {
+    /// `perform`.
+    pub name: String,
+    /// The crate version that wrote the report.
+    pub version: String,
+}
+
+impl ToolInfo {
+    /// This build of perform.
+    pub fn this() -> ToolInfo {
+        ToolInfo {
+            name: "perform".into(),
+            version: env!("CARGO_PKG_VERSION").into(),
+        }
+    }
+}
+
+/// Which scenario was run.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, JsonSchema)]
+pub struct ScenarioInfo {
+    /// Scenario name.
+    pub name: String,
+    /// Mission name.
+    pub mission: String,
+    /// The file it was read from, as given.
+    pub path: String,
+    /// `sha256:<hex>` of the scenario file and every file it references.
+    pub hash: String,
+    /// The scenario's description.
+    pub description: Option<String>,
+}
+
+/// Whether a run was evaluated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, JsonSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum RunStatus {
+    /// Every step of the evaluation completed (the mission may still have failed).
+    Ok,
+    /// The evaluation stopped; `error` says why and `mission` is null.
+    Failed,
+}
+
+/// Why a run's evaluation failed: the typed error, shared so that results stay `Clone`.
+///
+/// It displays (and serialises) as the error and its sources, joined by `": "`.
+#[derive(Clone, Debug)]
+pub struct RunError(pub Arc<PerformError>);
+
+impl RunError {
+    /// The error.
+    pub fn error(&self) -> &PerformError {
+        &self.0
+    }
+}
+
+impl From<PerformError> for RunError {
+    fn from(e: PerformError) -> Self {
+        RunError(Arc::new(e))
+    }
+}
+
+impl fmt::Display for RunError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&crate::error::chain(self.error()))
+    }
+}
+
+impl Serialize for RunError {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
+impl JsonSchema for RunError {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        "RunError".into()
+    }
+
+    fn json_schema(generator: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        let mut schema = String::json_schema(generator);
+        schema.insert(
+            "description".into(),
+            "The error and its causes, joined by \": \"".into(),
+        );
+        schema
+    }
+}
+
+/// One (instance, autonomy) run.
+#[derive(Clone, Debug, Serialize, JsonSchema)]
+pub struct RunResult {
+    /// Instance index.
+    pub instance: u32,
+    /// The instance's seed.
+    pub instance_seed: u64,
+    /// Scenario parameters drawn from ranges for this instance.
+    pub parameters: BTreeMap<String, f64>,
+    /// Autonomy name (`given` for a scenario scored from given values only).
+    pub autonomy: String,
+    /// Registry planner, if any.
+    pub planner: Option<String>,
+    /// Planner parameters in force (after fast-mode overrides).
+    pub planner_params: BTreeMap<String, serde_json::Value>,
+    /// Whether the evaluation completed.
+    pub status: RunStatus,
+    /// Why the evaluation failed, if it did.
+    pub error: Option<RunError>,
+    /// The trajectory CSV, relative to the report, when the run produced a trajectory.
+    pub trajectory_csv: Option<String>,
+    /// The tasks, in mission order of definition.
+    pub tasks: Vec<TaskResult>,
+    /// The objectives.
+    pub objectives: Vec<ObjectiveResult>,
+    /// The mission score.
+    pub mission: Option<Score>,
+    /// The rolled-up scoring tree.
+    pub score_tree: Option<RolledNode>,
+    /// Roll-up and run warnings.
+    pub warnings: Vec<String>,
+    /// The whole trajectory.
+    #[serde(skip)]
+    pub log: Option<TrajectoryLog>,
+}
+
+impl RunResult {
+    /// Records `error` as why the run failed, unless an earlier failure is recorded.
+    pub fn fail(&mut self, error: PerformError) {
+        if self.error.is_none() {
+            self.error = Some(error.into());
+            self.status = RunStatus::Failed;
+        }
+    }
+}
+
+/// Why a task's segment ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum SegmentEnd {
+    /// The task's guidance finished.
+    TaskComplete,
+    /// The task's or the mission's time limit.
+    Timeout,
+    /// A battery warning with a transition.
+    BatteryWarning,
+    /// A fault with a transition.
+    Fault,
+    /// An obstacle detection with a transition.
+    ObstacleDetected,
+    /// The battery ran out.
+    BatteryDepleted,
+    /// A collision ended the run.
+    Collision,
+    /// The task is not flown (scored from given values).
+    NotFlown,
+}
+
+impl SegmentEnd {
+    /// The run event that transitions react to, if any.
+    pub fn run_event(self) -> Option<RunEvent> {
+        match self {
+            SegmentEnd::TaskComplete | SegmentEnd::NotFlown => Some(RunEvent::TaskComplete),
+            SegmentEnd::Timeout => Some(RunEvent::Timeout),
+            SegmentEnd::BatteryWarning => Some(RunEvent::BatteryWarning),
+            SegmentEnd::Fault => Some(RunEvent::Fault),
+            SegmentEnd::ObstacleDetected => Some(RunEvent::ObstacleDetected),
+            SegmentEnd::BatteryDepleted | SegmentEnd::Collision => None,
+        }
+    }
+}
+
+/// What happened in one task of one run.
+#[derive(Clone, Debug, Serialize, JsonSchema)]
+pub struct TaskResult {
+    /// Task name.
+    pub name: String,
+    /// Task kind.
+    pub kind: String,
+    /// Whether the task was reached in the mission flow.
+    pub reached: bool,
+    /// Whether it was flown by the simulation.
+    pub flown: bool,
+    /// Start time, s.
+    pub start_time: Option<Real>,
+    /// End time, s.
+    pub end_time: Option<Real>,
+    /// Why it ended.
+    pub end: Option<SegmentEnd>,
+    /// The mission event that followed it, if any.
+    pub next_event: Option<String>,
+    /// Replans during the task.
+    pub replans: usize,
+    /// Metric values (measured, then given values on top).
+    pub metrics: Metrics,
+    /// Names of the metrics the test engineer gave.
+    pub given: Vec<String>,
+    /// The task's score, if scored (the same as `scoring.score`).
+    pub score: Option<Score>,
+    /// How the score was reached, if scored.
+    pub scoring: Option<ItemScore>,
+    /// The first path planned for the task (for figures and path percent error), m.
+    pub planned_path: Vec<[Real; 2]>,
+    /// The survey lines of a survey task, m (for figures; not in the report).
+    #[serde(skip)]
+    pub survey_lines: Vec<[[Real; 2]; 2]>,
+}
+
+/// One objective's result.
+#[derive(Clone, Debug, Serialize, JsonSchema)]
+pub struct ObjectiveResult {
+    /// Name.
+    pub name: String,
+    /// Metric values over the whole run.
+    pub metrics: Metrics,
+    /// Names of given metrics.
+    pub given: Vec<String>,
+    /// The score (the same as `scoring.score`).
+    pub score: Option<Score>,
+    /// How the score was reached.
+    pub scoring: Option<ItemScore>,
+}
+
+/// Planner parameters as report values.
+pub(crate) fn json_params(params: &toml::Table) -> BTreeMap<String, serde_json::Value> {
+    params
+        .iter()
+        .map(|(k, v)| {
+            let json = serde_json::to_value(v).unwrap_or(serde_json::Value::Null);
+            (k.clone(), json)
+        })
+        .collect()
+}
