@@ -100,6 +100,7 @@ pub mod movingai;
 mod obstacle;
 mod obstacle_set;
 mod occupancy;
+mod polyline;
 mod predicates;
 pub mod raster;
 pub mod ros;
@@ -119,4 +120,8 @@ pub use math::{Point, Real, Vector, na, parry};
 pub use obstacle::Obstacle;
 pub use obstacle_set::{ObstacleSet, PreparedShape};
 pub use occupancy::{CellState, OccupancyGrid};
+pub use polyline::{
+    closest_point_on_segment, point_polyline_distance, point_segment_distance, polyline_length,
+    segment_parameter,
+};
 pub use toml_source::TomlSource;

@@ -61,6 +61,49 @@ impl Obstacle {
         }
     }
 
+    /// The shape's outline as a ring of vertices (the last joins the first implicitly):
+    /// a rectangle's four corners counter-clockwise from the south-west one (a rotated
+    /// rectangle's from the corner that is south-west before rotation), a polygon's
+    /// vertices as given, and a circle sampled at `circle_points` points evenly spaced
+    /// counter-clockwise from east (none for 0). Only the circle is approximate.
+    ///
+    /// ```
+    /// use grid::{Obstacle, Point};
+    /// let r = Obstacle::Rectangle { min: [0.0, 0.0], max: [2.0, 1.0] };
+    /// assert_eq!(
+    ///     r.outline(0),
+    ///     [Point::new(0.0, 0.0), Point::new(2.0, 0.0), Point::new(2.0, 1.0), Point::new(0.0, 1.0)]
+    /// );
+    /// let c = Obstacle::Circle { center: [0.0, 0.0], radius: 1.0 };
+    /// let ring = c.outline(4); // (1, 0), (0, 1), (-1, 0), (0, -1), to rounding
+    /// assert_eq!(ring[0], Point::new(1.0, 0.0));
+    /// assert!((ring[1] - Point::new(0.0, 1.0)).norm() < 1e-15);
+    /// ```
+    pub fn outline(&self, circle_points: usize) -> Vec<Point> {
+        match self {
+            Obstacle::Rectangle { min, max } => vec![
+                Point::new(min[0], min[1]),
+                Point::new(max[0], min[1]),
+                Point::new(max[0], max[1]),
+                Point::new(min[0], max[1]),
+            ],
+            Obstacle::RotatedRectangle {
+                center,
+                size,
+                angle,
+            } => rotated_rectangle_corners(*center, *size, *angle).to_vec(),
+            Obstacle::Circle { center, radius } => (0..circle_points)
+                .map(|k| {
+                    let a = std::f64::consts::TAU * k as Real / circle_points as Real;
+                    Point::new(center[0] + radius * a.cos(), center[1] + radius * a.sin())
+                })
+                .collect(),
+            Obstacle::ConvexPolygon { points } | Obstacle::Polygon { points } => {
+                points.iter().map(|p| Point::new(p[0], p[1])).collect()
+            }
+        }
+    }
+
     /// Checks that every number is finite and the shape is not degenerate.
     ///
     /// # Errors
@@ -215,6 +258,23 @@ impl Obstacle {
         let (iso, shape) = self.to_parry()?;
         Ok(shape.distance_to_point(&iso, &p, true))
     }
+}
+
+/// The corners of a rotated rectangle, counter-clockwise from the one at `(-1, -1)` in its
+/// own half-size units.
+pub(crate) fn rotated_rectangle_corners(
+    center: [Real; 2],
+    size: [Real; 2],
+    angle: Real,
+) -> [Point; 4] {
+    let (s, c) = angle.sin_cos();
+    let (hx, hy) = (size[0] / 2.0, size[1] / 2.0);
+    [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)].map(|(sx, sy): (Real, Real)| {
+        Point::new(
+            center[0] + c * sx * hx - s * sy * hy,
+            center[1] + s * sx * hx + c * sy * hy,
+        )
+    })
 }
 
 /// Twice the signed area is `2 A`; this returns `A` (positive for counter-clockwise).

@@ -5,7 +5,7 @@
 //! evaluation with an error bound, and exact expansion arithmetic when the bound cannot
 //! decide. Segment and point-in-polygon tests built on it are exact for their `f64` inputs.
 
-use crate::{Point, Real};
+use crate::{Point, Real, Vector};
 use std::cmp::Ordering;
 
 /// Shewchuk's `ccwerrboundA`: (3 + 16 eps) eps with eps = 2^-53.
@@ -129,32 +129,27 @@ pub(crate) fn segment_meets_convex(vertices: &[Point], a: Point, b: Point) -> bo
     (0..n).any(|i| segments_intersect(a, b, vertices[i], vertices[(i + 1) % n]))
 }
 
-/// Euclidean distance from `p` to the closed segment `ab`.
+/// The offset from the point of the closed segment `ab` closest to `p` to `p`, rounded as
+/// `(p - a) - t (b - a)` with `t` from [`crate::segment_parameter`].
+///
+/// Not `p - c` for the closest point `c` (as [`crate::point_segment_distance`] rounds): the
+/// rasteriser's and the checker's closed `<=` decisions were fixed with this rounding, and
+/// the two differ by an ulp now and then.
 #[inline]
-pub(crate) fn point_segment_distance(p: Point, a: Point, b: Point) -> Real {
-    let ab = b - a;
-    let ap = p - a;
-    let len2 = ab.norm_squared();
-    let t = if len2 > 0.0 {
-        (ap.dot(&ab) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (ap - ab * t).norm()
+fn segment_offset(p: Point, a: Point, b: Point) -> Vector {
+    (p - a) - (b - a) * crate::segment_parameter(p, a, b)
 }
 
-/// Squared Euclidean distance from `p` to the closed segment `ab`.
+/// Euclidean distance from `p` to the closed segment `ab` (see [`segment_offset`]).
+#[inline]
+pub(crate) fn point_segment_distance(p: Point, a: Point, b: Point) -> Real {
+    segment_offset(p, a, b).norm()
+}
+
+/// Squared Euclidean distance from `p` to the closed segment `ab` (see [`segment_offset`]).
 #[inline]
 pub(crate) fn point_segment_distance_squared(p: Point, a: Point, b: Point) -> Real {
-    let ab = b - a;
-    let ap = p - a;
-    let len2 = ab.norm_squared();
-    let t = if len2 > 0.0 {
-        (ap.dot(&ab) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (ap - ab * t).norm_squared()
+    segment_offset(p, a, b).norm_squared()
 }
 
 /// Whether `p` lies inside the closed ring (a simple polygon) or on it, by the winding

@@ -7,6 +7,7 @@
 //! excepted: their boundary is not representable); distances are closed-form (no iterative
 //! GJK tolerance), accurate to a few ulps.
 
+use crate::obstacle::rotated_rectangle_corners;
 use crate::predicates::{
     convex_contains, point_segment_distance, point_segment_distance_squared, ring_contains,
     segment_meets_convex, segment_segment_distance, segments_intersect,
@@ -50,25 +51,9 @@ impl Solid {
                 center,
                 size,
                 angle,
-            } => {
-                let (s, c) = angle.sin_cos();
-                let (hx, hy) = (size[0] / 2.0, size[1] / 2.0);
-                let ctr = pt(center);
-                let corner = |sx: Real, sy: Real| {
-                    Point::new(
-                        ctr.x + c * sx * hx - s * sy * hy,
-                        ctr.y + s * sx * hx + c * sy * hy,
-                    )
-                };
-                Solid::Convex {
-                    vertices: vec![
-                        corner(-1.0, -1.0),
-                        corner(1.0, -1.0),
-                        corner(1.0, 1.0),
-                        corner(-1.0, 1.0),
-                    ],
-                }
-            }
+            } => Solid::Convex {
+                vertices: rotated_rectangle_corners(*center, *size, *angle).to_vec(),
+            },
             Obstacle::Circle { center, radius } => Solid::Disc {
                 center: pt(center),
                 radius: *radius,

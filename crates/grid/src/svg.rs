@@ -207,53 +207,24 @@ impl SvgMap {
             .set("stroke", "#111111")
             .set("stroke-width", 1);
         for o in obstacles {
-            let outline = |pts: &[Point]| {
-                pts.iter()
-                    .map(|&p| self.xy(p))
-                    .collect::<Vec<_>>()
-                    .join(" ")
+            group = match o {
+                // A circle is drawn as one, not as its sampled outline.
+                Obstacle::Circle { center, radius } => group.add(
+                    Circle::new()
+                        .set("cx", self.x(center[0]))
+                        .set("cy", self.y(center[1]))
+                        .set("r", num(radius * self.scale)),
+                ),
+                _ => {
+                    let points = o
+                        .outline(0)
+                        .into_iter()
+                        .map(|p| self.xy(p))
+                        .collect::<Vec<_>>()
+                        .join(" ");
+                    group.add(Polygon::new().set("points", points))
+                }
             };
-            match o {
-                Obstacle::Circle { center, radius } => {
-                    group = group.add(
-                        Circle::new()
-                            .set("cx", self.x(center[0]))
-                            .set("cy", self.y(center[1]))
-                            .set("r", num(radius * self.scale)),
-                    );
-                }
-                Obstacle::Rectangle { min, max } => {
-                    let pts = [
-                        Point::new(min[0], min[1]),
-                        Point::new(max[0], min[1]),
-                        Point::new(max[0], max[1]),
-                        Point::new(min[0], max[1]),
-                    ];
-                    group = group.add(Polygon::new().set("points", outline(&pts)));
-                }
-                Obstacle::RotatedRectangle {
-                    center,
-                    size,
-                    angle,
-                } => {
-                    let (s, c) = angle.sin_cos();
-                    let (hx, hy) = (size[0] / 2.0, size[1] / 2.0);
-                    let pts: Vec<Point> = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
-                        .iter()
-                        .map(|&(sx, sy): &(Real, Real)| {
-                            Point::new(
-                                center[0] + c * sx * hx - s * sy * hy,
-                                center[1] + s * sx * hx + c * sy * hy,
-                            )
-                        })
-                        .collect();
-                    group = group.add(Polygon::new().set("points", outline(&pts)));
-                }
-                Obstacle::ConvexPolygon { points } | Obstacle::Polygon { points } => {
-                    let pts: Vec<Point> = points.iter().map(|p| Point::new(p[0], p[1])).collect();
-                    group = group.add(Polygon::new().set("points", outline(&pts)));
-                }
-            }
         }
         self.layers.push(group);
         self
