@@ -382,53 +382,11 @@ impl TrajectoryLog {
             .has_headers(true)
             .trim(csv::Trim::All)
             .from_reader(reader);
-        let header = rdr
+        let names = rdr
             .headers()
             .map_err(|e| LogError::Csv { line: 1, source: e })?
             .clone();
-        let cols: HashMap<&str, usize> = header.iter().enumerate().map(|(i, h)| (h, i)).collect();
-        let found = header.iter().collect::<Vec<_>>().join(",");
-        let missing =
-            |column: &'static str, needed_by: Option<&'static str>| LogError::MissingColumn {
-                column,
-                needed_by,
-                found: found.clone(),
-            };
-        let req = |name: &'static str| cols.get(name).copied().ok_or_else(|| missing(name, None));
-        let (ct, cx, cy, cs) = (req("t")?, req("x")?, req("y")?, req("speed")?);
-        let heading = match (cols.get("heading_rad"), cols.get("heading_compass_deg")) {
-            (Some(&i), _) => (i, false),
-            (None, Some(&i)) => (i, true),
-            (None, None) => return Err(missing("heading_rad", None)),
-        };
-        let get = |name: &str| cols.get(name).copied();
-        // A group is all-or-none in the header.
-        let group = |names: &[&'static str]| -> Result<Option<Vec<usize>>, LogError> {
-            let present: Vec<Option<usize>> = names.iter().map(|n| get(n)).collect();
-            match present.iter().position(|p| p.is_some()) {
-                None => Ok(None),
-                Some(first) => {
-                    if let Some(k) = present.iter().position(|p| p.is_none()) {
-                        return Err(missing(names[k], Some(names[first])));
-                    }
-                    Ok(Some(present.into_iter().flatten().collect()))
-                }
-            }
-        };
-        let meas = group(&["meas_x", "meas_y", "meas_heading_rad", "meas_speed"])?;
-        let meas_valid = get("meas_valid");
-        let cmd = group(&["cmd_port", "cmd_starboard"])?;
-        let thr = group(&["thrust_port", "thrust_starboard"])?;
-        let des = group(&["des_heading_rad", "des_speed"])?;
-        let (c_surge, c_sway, c_rate, c_bat, c_energy, c_events) = (
-            get("surge"),
-            get("sway"),
-            get("yaw_rate"),
-            get("battery"),
-            get("energy_wh"),
-            get("events"),
-        );
-
+        let header = Header::parse(&names)?;
         let mut log = TrajectoryLog::new();
         let mut prev_t: Option<Real> = None;
         for rec in rdr.records() {
@@ -436,129 +394,282 @@ impl TrajectoryLog {
                 line: e.position().map_or(0, |p| p.line()),
                 source: e,
             })?;
-            let line = rec.position().map_or(0, |p| p.line());
-            let name = |i: usize| header.get(i).unwrap_or("?").to_string();
-            let cell = |i: usize| rec.get(i).unwrap_or("");
-            let parse = |i: usize| -> Result<Option<Real>, LogError> {
-                let s = cell(i);
-                if s.is_empty() {
-                    return Ok(None);
-                }
-                let v: Real = s.parse().map_err(|_| LogError::NotNumeric {
-                    line,
-                    column: name(i),
-                    value: s.to_string(),
-                })?;
-                if v.is_nan() {
-                    Err(LogError::NanValue {
-                        line,
-                        column: name(i),
-                    })
-                } else if v.is_infinite() {
-                    Err(LogError::InfiniteValue {
-                        line,
-                        column: name(i),
-                        value: s.to_string(),
-                    })
-                } else {
-                    Ok(Some(v))
-                }
+            let row = Row {
+                names: &names,
+                cells: &rec,
+                line: rec.position().map_or(0, |p| p.line()),
             };
-            let required = |i: usize| -> Result<Real, LogError> {
-                parse(i)?.ok_or_else(|| LogError::MissingValue {
-                    line,
-                    column: name(i),
-                })
-            };
-            let optional =
-                |c: Option<usize>| -> Result<Option<Real>, LogError> { c.map_or(Ok(None), parse) };
-            // A group's cells in one row are all empty (None) or all present.
-            let row_group = |g: &Option<Vec<usize>>| -> Result<Option<Vec<Real>>, LogError> {
-                let Some(idx) = g else { return Ok(None) };
-                let vals = idx
-                    .iter()
-                    .map(|&i| parse(i))
-                    .collect::<Result<Vec<_>, _>>()?;
-                if vals.iter().all(|v| v.is_none()) {
-                    return Ok(None);
-                }
-                if let Some(k) = vals.iter().position(|v| v.is_none()) {
-                    return Err(LogError::MissingValue {
-                        line,
-                        column: name(idx[k]),
-                    });
-                }
-                Ok(Some(vals.into_iter().flatten().collect()))
-            };
-            let t = required(ct)?;
-            if let Some(p) = prev_t
-                && t < p
-            {
-                return Err(LogError::NonMonotonicTime {
-                    line,
-                    previous: p,
-                    t,
-                });
-            }
-            prev_t = Some(t);
-            let h = required(heading.0)?;
-            let heading_rad = if heading.1 {
-                compass_deg_to_yaw(h)
-            } else {
-                wrap_angle(h)
-            };
-            let valid = match meas_valid.map(&cell) {
-                None | Some("") | Some("1") | Some("true") => true,
-                Some("0") | Some("false") => false,
-                Some(other) => {
-                    return Err(LogError::BadFlag {
-                        line,
-                        column: "meas_valid".into(),
-                        value: other.to_string(),
-                    });
-                }
-            };
-            let measured = row_group(&meas)?.map(|v| MeasuredRecord {
-                x: v[0],
-                y: v[1],
-                heading: v[2],
-                speed: v[3],
-                valid,
-            });
-            let pair = |g: &Option<Vec<usize>>| -> Result<Option<ThrustCommand>, LogError> {
-                Ok(row_group(g)?.map(|v| ThrustCommand::new(v[0], v[1])))
-            };
-            log.records.push(LogRecord {
-                t,
-                x: required(cx)?,
-                y: required(cy)?,
-                heading: heading_rad,
-                speed: required(cs)?,
-                surge: optional(c_surge)?,
-                sway: optional(c_sway)?,
-                yaw_rate: optional(c_rate)?,
-                battery: optional(c_bat)?,
-                energy_wh: optional(c_energy)?,
-                measured,
-                command: pair(&cmd)?,
-                thrust: pair(&thr)?,
-                setpoint: row_group(&des)?.map(|v| SetpointRecord {
-                    heading: v[0],
-                    speed: v[1],
-                }),
-            });
-            if let Some(i) = c_events {
-                let s = cell(i);
-                if !s.is_empty() {
-                    let evs: Vec<Event> =
-                        serde_json::from_str(s).map_err(|e| LogError::BadEvents {
-                            line,
-                            reason: e.to_string(),
-                        })?;
-                    log.events.extend(evs);
-                }
-            }
+            let record = row.record(&header, prev_t)?;
+            prev_t = Some(record.t);
+            log.records.push(record);
+            log.events.extend(row.events(header.events)?);
         }
         Ok(log)
+    }
+}
+
+/// Where the columns a log may have sit in its header. Groups of columns that belong
+/// together (the measured state, a thrust pair, the setpoint) are all present or all absent.
+struct Header {
+    t: usize,
+    x: usize,
+    y: usize,
+    speed: usize,
+    heading: usize,
+    /// `heading` is `heading_compass_deg` (no `heading_rad` column).
+    heading_is_compass: bool,
+    measured: Option<[usize; 4]>,
+    meas_valid: Option<usize>,
+    command: Option<[usize; 2]>,
+    thrust: Option<[usize; 2]>,
+    setpoint: Option<[usize; 2]>,
+    surge: Option<usize>,
+    sway: Option<usize>,
+    yaw_rate: Option<usize>,
+    battery: Option<usize>,
+    energy_wh: Option<usize>,
+    events: Option<usize>,
+}
+
+impl Header {
+    /// Finds the columns in `names`.
+    ///
+    /// # Errors
+    /// [`LogError::MissingColumn`] for a required column, or one of a group that is absent
+    /// while another of the group is present.
+    fn parse(names: &csv::StringRecord) -> Result<Self, LogError> {
+        let cols: HashMap<&str, usize> = names.iter().enumerate().map(|(i, h)| (h, i)).collect();
+        let missing =
+            |column: &'static str, needed_by: Option<&'static str>| LogError::MissingColumn {
+                column,
+                needed_by,
+                found: names.iter().collect::<Vec<_>>().join(","),
+            };
+        let get = |name: &str| cols.get(name).copied();
+        let req = |name: &'static str| get(name).ok_or_else(|| missing(name, None));
+        let group = |names: [&'static str; 2]| -> Result<Option<[usize; 2]>, LogError> {
+            all_or_none(names, get, missing)
+        };
+        let (t, x, y, speed) = (req("t")?, req("x")?, req("y")?, req("speed")?);
+        let (heading, heading_is_compass) = match (get("heading_rad"), get("heading_compass_deg")) {
+            (Some(i), _) => (i, false),
+            (None, Some(i)) => (i, true),
+            (None, None) => return Err(missing("heading_rad", None)),
+        };
+        let measured = all_or_none(
+            ["meas_x", "meas_y", "meas_heading_rad", "meas_speed"],
+            get,
+            missing,
+        )?;
+        let meas_valid = get("meas_valid");
+        Ok(Self {
+            t,
+            x,
+            y,
+            speed,
+            heading,
+            heading_is_compass,
+            measured,
+            meas_valid,
+            command: group(["cmd_port", "cmd_starboard"])?,
+            thrust: group(["thrust_port", "thrust_starboard"])?,
+            setpoint: group(["des_heading_rad", "des_speed"])?,
+            surge: get("surge"),
+            sway: get("sway"),
+            yaw_rate: get("yaw_rate"),
+            battery: get("battery"),
+            energy_wh: get("energy_wh"),
+            events: get("events"),
+        })
+    }
+}
+
+/// The columns of a group, if all are in the header (`get` finds a column), `None` if none
+/// is; the first absent one is an error made by `missing`, naming the first present one.
+fn all_or_none<const N: usize>(
+    names: [&'static str; N],
+    get: impl Fn(&str) -> Option<usize>,
+    missing: impl Fn(&'static str, Option<&'static str>) -> LogError,
+) -> Result<Option<[usize; N]>, LogError> {
+    let present = names.map(|n| get(n));
+    let Some(first) = present.iter().position(|p| p.is_some()) else {
+        return Ok(None);
+    };
+    if let Some(k) = present.iter().position(|p| p.is_none()) {
+        return Err(missing(names[k], Some(names[first])));
+    }
+    Ok(Some(present.map(|p| {
+        p.expect("cannot fail: every column of the group is present")
+    })))
+}
+
+/// One data row of a CSV log, with the header's names and the row's line for located errors.
+struct Row<'a> {
+    names: &'a csv::StringRecord,
+    cells: &'a csv::StringRecord,
+    /// 1-based line.
+    line: u64,
+}
+
+impl Row<'_> {
+    /// The record in this row; `prev_t` is the previous row's time.
+    ///
+    /// # Errors
+    /// The first bad cell, checked in this order: time (and its order), heading,
+    /// measured-valid flag, measured state, position, speed, the optional cells, thrusts,
+    /// setpoint.
+    fn record(&self, h: &Header, prev_t: Option<Real>) -> Result<LogRecord, LogError> {
+        let t = self.required(h.t)?;
+        if let Some(previous) = prev_t
+            && t < previous
+        {
+            return Err(LogError::NonMonotonicTime {
+                line: self.line,
+                previous,
+                t,
+            });
+        }
+        let heading = self.required(h.heading)?;
+        let heading = if h.heading_is_compass {
+            compass_deg_to_yaw(heading)
+        } else {
+            wrap_angle(heading)
+        };
+        let valid = self.valid_flag(h.meas_valid)?;
+        let measured = self
+            .group(h.measured)?
+            .map(|[x, y, heading, speed]| MeasuredRecord {
+                x,
+                y,
+                heading,
+                speed,
+                valid,
+            });
+        let pair = |g| Ok::<_, LogError>(self.group(g)?.map(|[p, s]| ThrustCommand::new(p, s)));
+        Ok(LogRecord {
+            t,
+            x: self.required(h.x)?,
+            y: self.required(h.y)?,
+            heading,
+            speed: self.required(h.speed)?,
+            surge: self.optional(h.surge)?,
+            sway: self.optional(h.sway)?,
+            yaw_rate: self.optional(h.yaw_rate)?,
+            battery: self.optional(h.battery)?,
+            energy_wh: self.optional(h.energy_wh)?,
+            measured,
+            command: pair(h.command)?,
+            thrust: pair(h.thrust)?,
+            setpoint: self
+                .group(h.setpoint)?
+                .map(|[heading, speed]| SetpointRecord { heading, speed }),
+        })
+    }
+
+    /// The events in column `col`, if any.
+    ///
+    /// # Errors
+    /// [`LogError::BadEvents`] if the cell is not a JSON array of events.
+    fn events(&self, col: Option<usize>) -> Result<Vec<Event>, LogError> {
+        match col.map(|i| self.cell(i)) {
+            None | Some("") => Ok(Vec::new()),
+            Some(s) => serde_json::from_str(s).map_err(|e| LogError::BadEvents {
+                line: self.line,
+                reason: e.to_string(),
+            }),
+        }
+    }
+
+    fn name(&self, i: usize) -> String {
+        self.names.get(i).unwrap_or("?").to_string()
+    }
+
+    fn cell(&self, i: usize) -> &str {
+        self.cells.get(i).unwrap_or("")
+    }
+
+    /// The number in column `i`, `None` if the cell is empty.
+    ///
+    /// # Errors
+    /// [`LogError::NotNumeric`], [`LogError::NanValue`] or [`LogError::InfiniteValue`].
+    fn number(&self, i: usize) -> Result<Option<Real>, LogError> {
+        let s = self.cell(i);
+        if s.is_empty() {
+            return Ok(None);
+        }
+        let v: Real = s.parse().map_err(|_| LogError::NotNumeric {
+            line: self.line,
+            column: self.name(i),
+            value: s.to_string(),
+        })?;
+        if v.is_nan() {
+            Err(LogError::NanValue {
+                line: self.line,
+                column: self.name(i),
+            })
+        } else if v.is_infinite() {
+            Err(LogError::InfiniteValue {
+                line: self.line,
+                column: self.name(i),
+                value: s.to_string(),
+            })
+        } else {
+            Ok(Some(v))
+        }
+    }
+
+    /// The number in column `i`, which must not be empty.
+    fn required(&self, i: usize) -> Result<Real, LogError> {
+        self.number(i)?.ok_or_else(|| LogError::MissingValue {
+            line: self.line,
+            column: self.name(i),
+        })
+    }
+
+    /// The number in column `col` if the log has it.
+    fn optional(&self, col: Option<usize>) -> Result<Option<Real>, LogError> {
+        col.map_or(Ok(None), |i| self.number(i))
+    }
+
+    /// A group's numbers: all empty gives `None`; some empty is [`LogError::MissingValue`]
+    /// naming the first empty one.
+    fn group<const N: usize>(
+        &self,
+        cols: Option<[usize; N]>,
+    ) -> Result<Option<[Real; N]>, LogError> {
+        let Some(cols) = cols else { return Ok(None) };
+        let mut vals = [None; N];
+        for (v, &i) in vals.iter_mut().zip(&cols) {
+            *v = self.number(i)?;
+        }
+        if vals.iter().all(|v| v.is_none()) {
+            return Ok(None);
+        }
+        if let Some(k) = vals.iter().position(|v| v.is_none()) {
+            return Err(LogError::MissingValue {
+                line: self.line,
+                column: self.name(cols[k]),
+            });
+        }
+        Ok(Some(vals.map(|v| {
+            v.expect("cannot fail: no cell of the group is empty")
+        })))
+    }
+
+    /// The `meas_valid` flag in column `col` (true if the log has no such column or the
+    /// cell is empty).
+    ///
+    /// # Errors
+    /// [`LogError::BadFlag`] for anything but 0, 1, true or false.
+    fn valid_flag(&self, col: Option<usize>) -> Result<bool, LogError> {
+        match col.map(|i| self.cell(i)) {
+            None | Some("") | Some("1") | Some("true") => Ok(true),
+            Some("0") | Some("false") => Ok(false),
+            Some(other) => Err(LogError::BadFlag {
+                line: self.line,
+                column: "meas_valid".into(),
+                value: other.to_string(),
+            }),
+        }
     }
 }
