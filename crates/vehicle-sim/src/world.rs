@@ -9,8 +9,7 @@
 use crate::current::Current;
 use crate::error::SimError;
 use grid::parry::query::Ray;
-use grid::parry::shape::SharedShape;
-use grid::{Obstacle, Point, Real, Vector, na, wrap_angle};
+use grid::{Obstacle, ObstacleSet, Point, PreparedShape, Real, Vector, wrap_angle};
 use std::f64::consts::TAU;
 
 /// A fan of beams for [`World::scan`]: beam `i` points along world bearing `first + i *
@@ -36,36 +35,26 @@ pub struct RayHit {
     pub obstacle: usize,
 }
 
-#[derive(Clone)]
-struct Prepared {
-    iso: na::Isometry2<Real>,
-    shape: SharedShape,
-    center: Point,
-    radius: Real,
-    min: Point,
-    max: Point,
-    /// Whether the box's corner span can beat the circle's cone: only when the bounding
-    /// circle is about as large as the box's own circumcircle (axis-aligned boxes, walls).
-    use_corners: bool,
-}
-
-impl std::fmt::Debug for Prepared {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Prepared")
-            .field("center", &self.center)
-            .field("radius", &self.radius)
-            .finish_non_exhaustive()
-    }
-}
-
 /// The true obstacles and the current. Obstacles not known a priori are the ones whose
 /// first detection raises [`crate::EventKind::ObstacleDetected`].
+///
+/// The obstacles are a [`grid::ObstacleSet`]: their parry shapes are prepared once and
+/// may be shared with other users of the same set (the closest point of approach, say).
 #[derive(Clone, Debug, Default)]
 pub struct World {
-    obstacles: Vec<Obstacle>,
+    obstacles: ObstacleSet,
+    /// Whether each obstacle is known a priori, in index order.
     known: Vec<bool>,
-    prepared: Vec<Prepared>,
     current: Current,
+}
+
+/// Whether the box's corner span can beat the bounding circle's cone in [`World::scan`]:
+/// only when the circle is about as large as the box's own circumcircle (axis-aligned
+/// boxes, walls).
+fn use_corners(p: &PreparedShape) -> bool {
+    let aabb = p.aabb();
+    let half_diagonal = (aabb.maxs - aabb.mins).norm() / 2.0;
+    p.bounding_sphere().radius() >= 0.9 * half_diagonal
 }
 
 impl World {
@@ -125,28 +114,39 @@ impl World {
         Self::from_obstacles(&known, unknown)
     }
 
+    /// A world whose obstacles are `set`, sharing its prepared shapes: the first `known`
+    /// of them are known a priori, the rest (if any) must be discovered. A `known` beyond
+    /// the set's length means all of them.
+    ///
+    /// ```
+    /// use grid::{Obstacle, ObstacleSet};
+    /// let set = ObstacleSet::new(vec![
+    ///     Obstacle::Circle { center: [5.0, 0.0], radius: 1.0 },
+    ///     Obstacle::Circle { center: [0.0, 5.0], radius: 1.0 },
+    /// ])?;
+    /// let world = vehicle_sim::World::from_set(set.clone(), 1);
+    /// assert!(world.is_known(0) && !world.is_known(1));
+    /// assert_eq!(world.obstacle_set(), &set);
+    /// # Ok::<(), grid::GridError>(())
+    /// ```
+    pub fn from_set(obstacles: ObstacleSet, known: usize) -> Self {
+        let known = (0..obstacles.len()).map(|i| i < known).collect();
+        Self {
+            obstacles,
+            known,
+            current: Current::default(),
+        }
+    }
+
     /// Adds an obstacle; returns its index.
     ///
     /// # Errors
     /// [`SimError::Obstacle`] for an invalid shape.
     pub fn add_obstacle(&mut self, obstacle: Obstacle, known: bool) -> Result<usize, SimError> {
         let index = self.obstacles.len();
-        let (iso, shape) = obstacle
-            .to_parry()
+        self.obstacles
+            .push(obstacle)
             .map_err(|source| SimError::Obstacle { index, source })?;
-        let sphere = shape.compute_bounding_sphere(&iso);
-        let aabb = shape.compute_aabb(&iso);
-        let half_diagonal = (aabb.maxs - aabb.mins).norm() / 2.0;
-        self.prepared.push(Prepared {
-            iso,
-            shape,
-            center: *sphere.center(),
-            radius: sphere.radius(),
-            min: aabb.mins,
-            max: aabb.maxs,
-            use_corners: sphere.radius() >= 0.9 * half_diagonal,
-        });
-        self.obstacles.push(obstacle);
         self.known.push(known);
         Ok(index)
     }
@@ -163,6 +163,11 @@ impl World {
 
     /// The obstacles, in index order.
     pub fn obstacles(&self) -> &[Obstacle] {
+        self.obstacles.obstacles()
+    }
+
+    /// The obstacles with their prepared shapes (clone it to share them).
+    pub fn obstacle_set(&self) -> &ObstacleSet {
         &self.obstacles
     }
 
@@ -180,12 +185,12 @@ impl World {
     pub fn cast_ray(&self, origin: Point, dir: Vector, max_range: Real) -> Option<RayHit> {
         let ray = Ray::new(origin, dir);
         let mut best: Option<RayHit> = None;
-        for (j, p) in self.prepared.iter().enumerate() {
+        for (j, p) in self.obstacles.shapes().iter().enumerate() {
             let limit = best.map_or(max_range, |h| h.range);
-            if !slab_hits(origin, dir, p.min, p.max, limit) {
+            if !slab_hits(origin, dir, p.aabb().mins, p.aabb().maxs, limit) {
                 continue;
             }
-            if let Some(toi) = p.shape.cast_ray(&p.iso, &ray, limit, true)
+            if let Some(toi) = p.cast_ray(&ray, limit)
                 && best.is_none_or(|h| toi < h.range)
             {
                 best = Some(RayHit {
@@ -220,7 +225,13 @@ impl World {
         }
         let mid = (n as Real - 1.0) / 2.0;
         let fov_centre = first + mid * step;
-        for (j, p) in self.prepared.iter().enumerate() {
+        for (j, shape) in self.obstacles.shapes().iter().enumerate() {
+            let p = Broad {
+                center: *shape.bounding_sphere().center(),
+                radius: shape.bounding_sphere().radius(),
+                min: shape.aabb().mins,
+                max: shape.aabb().maxs,
+            };
             let to_c = p.center - origin;
             let d = to_c.norm();
             if d - p.radius > max_range {
@@ -243,7 +254,7 @@ impl World {
                 } else {
                     (Real::NEG_INFINITY, Real::INFINITY)
                 };
-                if !inside_box && (p.use_corners || d <= p.radius) {
+                if !inside_box && (use_corners(shape) || d <= p.radius) {
                     // Outside a convex box its corners span less than a half turn around
                     // the direction to the circle centre.
                     let (mut clo, mut chi) = (Real::INFINITY, Real::NEG_INFINITY);
@@ -299,7 +310,7 @@ impl World {
                         continue;
                     }
                     let ray = Ray::new(origin, dirs[i]);
-                    if let Some(toi) = p.shape.cast_ray(&p.iso, &ray, limit, true)
+                    if let Some(toi) = shape.cast_ray(&ray, limit)
                         && out[i].is_none_or(|h| toi < h.range)
                     {
                         out[i] = Some(RayHit {
@@ -314,31 +325,21 @@ impl World {
 
     /// The first obstacle within `radius` of `p` (contact of a circular footprint), if any.
     pub fn contact(&self, p: Point, radius: Real) -> Option<usize> {
-        self.prepared.iter().position(|o| {
-            p.x >= o.min.x - radius
-                && p.x <= o.max.x + radius
-                && p.y >= o.min.y - radius
-                && p.y <= o.max.y + radius
-                && (o.center - p).norm() <= o.radius + radius
-                && o.shape.distance_to_point(&o.iso, &p, true) <= radius
-        })
+        self.obstacles.contact(p, radius)
     }
 
     /// The nearest obstacle to `p` and its distance (0 inside), if there are obstacles.
     pub fn nearest(&self, p: Point) -> Option<(usize, Real)> {
-        let mut best: Option<(usize, Real)> = None;
-        for (j, o) in self.prepared.iter().enumerate() {
-            let lower = (o.center - p).norm() - o.radius;
-            if best.is_some_and(|(_, d)| lower >= d) {
-                continue;
-            }
-            let d = o.shape.distance_to_point(&o.iso, &p, true);
-            if best.is_none_or(|(_, b)| d < b) {
-                best = Some((j, d));
-            }
-        }
-        best
+        self.obstacles.nearest(p)
     }
+}
+
+/// An obstacle's bounding circle and box, as [`World::scan`]'s broad phase reads them.
+struct Broad {
+    center: Point,
+    radius: Real,
+    min: Point,
+    max: Point,
 }
 
 /// Whether the segment `origin + t dir`, `0 <= t <= limit`, meets the box `[min, max]`.
@@ -421,6 +422,52 @@ mod tests {
         assert_eq!(w.contact(Point::new(4.5, 0.0), 0.4), None);
         let (j, d) = w.nearest(Point::new(0.0, 8.0)).unwrap();
         assert!(j == 1 && (d - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_world_from_a_set_is_the_world_from_its_obstacles() {
+        let w = boxed();
+        let set = ObstacleSet::new(w.obstacles().to_vec()).unwrap();
+        let shared = World::from_set(set.clone(), 1);
+        assert!(shared.is_known(0) && !shared.is_known(1) && !shared.is_known(2));
+        assert_eq!(shared.obstacle_set(), &set);
+        for k in 0..36 {
+            let a = k as Real * TAU / 36.0;
+            let dir = Vector::new(a.cos(), a.sin());
+            assert_eq!(
+                shared.cast_ray(Point::new(0.3, 0.2), dir, 20.0),
+                w.cast_ray(Point::new(0.3, 0.2), dir, 20.0)
+            );
+        }
+        // Both obstacles known when `known` exceeds the count.
+        assert!(World::from_set(set.clone(), 5).is_known(1));
+        // Growing the world leaves the shared set alone.
+        let mut grown = shared;
+        let index = grown
+            .add_obstacle(
+                Obstacle::Circle {
+                    center: [-5.0, 0.0],
+                    radius: 1.0,
+                },
+                false,
+            )
+            .unwrap();
+        assert_eq!((index, grown.obstacles().len(), set.len()), (2, 3, 2));
+        // West from the origin the ray meets the new circle's rim at x = -4.
+        let h = grown
+            .cast_ray(Point::origin(), Vector::new(-1.0, 0.0), 20.0)
+            .unwrap();
+        assert!((h.range - 4.0).abs() < 1e-12 && h.obstacle == 2);
+        assert!(matches!(
+            grown.add_obstacle(
+                Obstacle::Circle {
+                    center: [0.0, 0.0],
+                    radius: 0.0,
+                },
+                true,
+            ),
+            Err(SimError::Obstacle { index: 3, .. })
+        ));
     }
 
     #[test]
