@@ -1,4 +1,5 @@
-//! Nearest-neighbour index over planner nodes: a kiddo k-d tree.
+//! Nearest-neighbour index over 2-D points: a kiddo k-d tree, shared by the sampling
+//! planners (tree and roadmap nodes) and the field layers (the hybrid's path waypoints).
 
 use grid::{Point, Real};
 use kiddo::{MutableKdTree, SquaredEuclidean};

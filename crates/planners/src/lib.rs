@@ -1,8 +1,12 @@
 //! Path planners on [`grid`] occupancy grids, all behind one [`Planner`] trait.
 //!
-//! A [`Problem`] (grid, optional exact collision checker, start, goal, goal tolerance) goes
-//! in; a [`Plan`] (waypoints in world coordinates, length, [`PlanStats`]) or a typed
-//! [`PlanError`] comes out.
+//! A [`Problem`] (grid, optional exact collision checker, optional footprint grid, start,
+//! goal, goal tolerance) goes in; a [`Plan`] (waypoints in world coordinates, length,
+//! [`PlanStats`], and with [`Planner::plan_traced`] a [`Trace`] of what was explored) or a
+//! typed [`PlanError`] comes out. Every planner is built the same way, by name from the
+//! [`registry`], and called the same way, with [`Planner::plan`]: what a planner needs
+//! beyond the grid (exact shapes, the footprint grid the hybrid repels from) is in the
+//! [`Problem`].
 //!
 //! This crate holds the graph planners (A*, Dijkstra, Theta*, Lazy Theta*, JPS), the sampling
 //! planners (RRT, RRT*, RRT-Connect, PRM, PRM*), the potential field method and the hybrid
@@ -40,20 +44,37 @@
 //!   [`graph::SearchGrid`] and reusable [`graph::SearchContext`] for repeated queries.
 //! - One corner rule everywhere ([`graph::CornerRule`]): blocked cells are closed squares, so
 //!   no move or segment slips through a diagonal pinch, and by default none clips a corner.
+//! - [`sampling`]: RRT, RRT*, RRT-Connect, PRM and PRM* against any
+//!   [`grid::CollisionChecker`], seeded, bit-identical across platforms; a multi-query
+//!   [`sampling::Roadmap`].
+//! - [`field`]: layered vector fields (goal, obstacles, A* path, currents, keep-out zones)
+//!   with incremental updates and heading matrices, and the planners on them:
+//!   [`pfm::Pfm`] (Khatib 1986) and [`hybrid::Hybrid`] (eq 3.7), which with
+//!   [`Problem::footprint`] repels from the obstacles grown by the vehicle radius alone
+//!   while A* plans on the buffered grid.
 //! - [`path`]: shortcut smoothing that keeps paths free, and [`path::PathMetrics`] (length,
 //!   turning, exact clearance).
-//! - [`registry`]: every planner by name from `name=value` strings or a TOML table.
+//! - [`registry`]: every planner by name from `name=value` strings or a TOML table; the one
+//!   place that lists them.
+//!
+//! # Layout
+//!
+//! Modules depend one way: [`registry`] on the planners; the planners on the shared
+//! problem types, validators (`check`) and point index (`index`); [`field`]'s planners on
+//! [`graph`] (the hybrid's A*). `lib.rs` and the `mod.rs` files only declare modules and
+//! re-export.
 #![deny(missing_docs)]
 
+mod check;
 mod error;
 pub mod field;
 pub mod graph;
-pub mod hybrid;
+mod index;
 pub mod path;
-pub mod pfm;
 mod problem;
 pub mod registry;
 pub mod sampling;
 
 pub use error::PlanError;
-pub use problem::{Plan, PlanStats, Planner, Problem, path_length};
+pub use field::{hybrid, pfm};
+pub use problem::{Plan, PlanStats, Planner, Problem, Trace, path_length};

@@ -20,6 +20,12 @@ pub struct Problem<'a> {
     /// A plan may end anywhere within this distance of the goal (metres). Graph planners
     /// always end in the goal's cell and then at the goal itself.
     pub goal_tolerance: Real,
+    /// The obstacles grown by the vehicle's footprint radius alone, without the safety
+    /// buffer ([`grid::Map::footprint_grid`]), on `grid`'s geometry: where the hull itself
+    /// may not go. Planners that measure clearance use it: the hybrid PFM/A*
+    /// ([`crate::hybrid::Hybrid`]) repels from it (eq 3.6's `d_o`) and checks its descent
+    /// against it. `None` (the default) means the planning grid; other planners ignore it.
+    pub footprint: Option<&'a OccupancyGrid>,
 }
 
 impl std::fmt::Debug for Problem<'_> {
@@ -30,12 +36,29 @@ impl std::fmt::Debug for Problem<'_> {
             .field("start", &self.start)
             .field("goal", &self.goal)
             .field("goal_tolerance", &self.goal_tolerance)
+            .field("footprint", &self.footprint.map(|f| f.geometry()))
             .finish()
     }
 }
 
 impl<'a> Problem<'a> {
-    /// A problem on `grid` with no exact checker and zero goal tolerance.
+    /// A problem on `grid` with no exact checker, no footprint grid and zero goal
+    /// tolerance; the `with_…` methods set those.
+    ///
+    /// ```
+    /// use grid::{Obstacle, OccupancyGrid, Point, ShapeChecker};
+    /// use planners::Problem;
+    /// let grid = OccupancyGrid::from_ascii("....\n.#..\n....", Point::origin(), 1.0)?;
+    /// let wall = Obstacle::Rectangle { min: [1.0, 1.0], max: [2.0, 2.0] };
+    /// let shapes = ShapeChecker::new(&[wall], 0.0, grid.geometry().bounds())?;
+    /// let problem = Problem::new(&grid, Point::new(0.5, 0.5), Point::new(3.5, 2.5))
+    ///     .with_checker(&shapes)
+    ///     .with_footprint(&grid)
+    ///     .with_goal_tolerance(0.25);
+    /// assert!(problem.checker.is_some() && problem.footprint.is_some());
+    /// assert_eq!(problem.goal_tolerance, 0.25);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn new(grid: &'a OccupancyGrid, start: Point, goal: Point) -> Self {
         Self {
             grid,
@@ -43,6 +66,40 @@ impl<'a> Problem<'a> {
             start,
             goal,
             goal_tolerance: 0.0,
+            footprint: None,
+        }
+    }
+
+    /// The problem with `checker` as its exact free-space test ([`Problem::checker`]).
+    pub fn with_checker(self, checker: &'a dyn CollisionChecker) -> Self {
+        Self {
+            checker: Some(checker),
+            ..self
+        }
+    }
+
+    /// The problem with `footprint` as its footprint grid ([`Problem::footprint`]).
+    pub fn with_footprint(self, footprint: &'a OccupancyGrid) -> Self {
+        Self {
+            footprint: Some(footprint),
+            ..self
+        }
+    }
+
+    /// The problem with goal tolerance `tolerance`, metres ([`Problem::goal_tolerance`]).
+    pub fn with_goal_tolerance(self, tolerance: Real) -> Self {
+        Self {
+            goal_tolerance: tolerance,
+            ..self
+        }
+    }
+
+    /// The free-space test of continuous-space planners: the exact checker if there is
+    /// one, else the grid.
+    pub(crate) fn collision_checker(&self) -> &'a dyn CollisionChecker {
+        match self.checker {
+            Some(c) => c,
+            None => self.grid,
         }
     }
 
@@ -95,9 +152,32 @@ pub struct Plan {
     pub length: Real,
     /// Counters and timing.
     pub stats: PlanStats,
-    /// Edges of the explored tree or roadmap, recorded only when a planner's parameters ask
-    /// for it (for drawing).
-    pub explored: Option<Vec<[Point; 2]>>,
+    /// What the planner explored, for drawing: recorded by [`Planner::plan_traced`], or by
+    /// [`Planner::plan`] when the planner's `record_explored` parameter asks.
+    pub trace: Option<Trace>,
+}
+
+/// What a planner explored on the way to its plan, in world coordinates, for drawing.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum Trace {
+    /// Edges `[parent, child]` of a search tree: a graph search's expansions, an RRT's
+    /// tree (RRT-Connect: both trees).
+    Tree(Vec<[Point; 2]>),
+    /// Edges of a probabilistic roadmap, each once.
+    Roadmap(Vec<[Point; 2]>),
+    /// A sampled vector field: per cell with a non-zero force, a segment from the cell
+    /// centre 0.8 cell long along the force direction (draw as arrows).
+    Field(Vec<[Point; 2]>),
+}
+
+impl Trace {
+    /// The segments, whatever they stand for.
+    pub fn segments(&self) -> &[[Point; 2]] {
+        match self {
+            Self::Tree(s) | Self::Roadmap(s) | Self::Field(s) => s,
+        }
+    }
 }
 
 impl Plan {
@@ -108,7 +188,7 @@ impl Plan {
             waypoints,
             length,
             stats,
-            explored: None,
+            trace: None,
         }
     }
 }
@@ -142,4 +222,29 @@ pub trait Planner {
     /// # Errors
     /// [`PlanError`] says why no path was returned.
     fn plan(&self, problem: &Problem<'_>) -> Result<Plan, PlanError>;
+
+    /// Plans as [`Planner::plan`] does (the same path) and records in [`Plan::trace`] what
+    /// there is to draw: the sampling planners' trees and roadmaps, the potential field
+    /// planners' vector fields, whatever their `record_explored` parameter says. By
+    /// default (the graph searches, whose expansions are recorded only when their
+    /// `record_explored` asks) the same as [`Planner::plan`].
+    ///
+    /// ```
+    /// use grid::{OccupancyGrid, Point};
+    /// use planners::{Problem, Trace, registry};
+    /// let grid = OccupancyGrid::from_ascii("......\n..##..\n......", Point::origin(), 1.0)?;
+    /// let problem = Problem::new(&grid, Point::new(0.5, 1.5), Point::new(5.5, 1.5));
+    /// let rrt = registry::build("rrt", &[("seed", "4")])?;
+    /// let traced = rrt.plan_traced(&problem)?;
+    /// assert!(matches!(traced.trace, Some(Trace::Tree(_))));
+    /// assert_eq!(traced.waypoints, rrt.plan(&problem)?.waypoints);
+    /// assert!(registry::build("astar", &[])?.plan_traced(&problem)?.trace.is_none());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`Planner::plan`].
+    fn plan_traced(&self, problem: &Problem<'_>) -> Result<Plan, PlanError> {
+        self.plan(problem)
+    }
 }

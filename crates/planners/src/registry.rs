@@ -20,9 +20,14 @@
 //! Implement [`RegisteredPlanner`] for it (name, one-line summary, params type, constructor)
 //! and add one `PlannerEntry::of::<YourPlanner>()` line to [`PLANNERS`].
 
+use crate::field::{Hybrid, HybridParams, Pfm, PfmParams};
 use crate::graph::{
     AStar, AStarParams, Dijkstra, DijkstraParams, Jps, JpsParams, LazyThetaStar, ThetaStar,
     ThetaStarParams,
+};
+use crate::sampling::{
+    Prm, PrmParams, PrmStar, PrmStarParams, Rrt, RrtConnect, RrtConnectParams, RrtParams, RrtStar,
+    RrtStarParams,
 };
 use crate::{PlanError, Planner};
 use serde::{Serialize, de::DeserializeOwned};
@@ -283,13 +288,13 @@ pub static PLANNERS: &[PlannerEntry] = &[
     PlannerEntry::of::<Dijkstra>(),
     PlannerEntry::of::<ThetaStar>(),
     PlannerEntry::of::<LazyThetaStar>(),
-    PlannerEntry::of::<crate::sampling::Rrt>(),
-    PlannerEntry::of::<crate::sampling::RrtStar>(),
-    PlannerEntry::of::<crate::sampling::RrtConnect>(),
-    PlannerEntry::of::<crate::sampling::Prm>(),
-    PlannerEntry::of::<crate::sampling::PrmStar>(),
-    PlannerEntry::of::<crate::pfm::Pfm>(),
-    PlannerEntry::of::<crate::hybrid::Hybrid>(),
+    PlannerEntry::of::<Rrt>(),
+    PlannerEntry::of::<RrtStar>(),
+    PlannerEntry::of::<RrtConnect>(),
+    PlannerEntry::of::<Prm>(),
+    PlannerEntry::of::<PrmStar>(),
+    PlannerEntry::of::<Pfm>(),
+    PlannerEntry::of::<Hybrid>(),
 ];
 
 /// The registered planner names.
@@ -392,6 +397,74 @@ impl RegisteredPlanner for LazyThetaStar {
     const SUMMARY: &'static str = "Lazy Theta*: Theta* checking line of sight only on expansion";
     type Params = ThetaStarParams;
     fn from_params(params: ThetaStarParams) -> Result<Self, PlanError> {
+        Self::new(params)
+    }
+}
+
+impl RegisteredPlanner for Rrt {
+    const NAME: &'static str = "rrt";
+    const SUMMARY: &'static str =
+        "RRT with goal bias: step (connection distance), iteration budget, seed";
+    type Params = RrtParams;
+    fn from_params(params: RrtParams) -> Result<Self, PlanError> {
+        Self::new(params)
+    }
+}
+
+impl RegisteredPlanner for RrtStar {
+    const NAME: &'static str = "rrt-star";
+    const SUMMARY: &'static str =
+        "RRT*: rewiring radius shrinking as (log n / n)^(1/2), optional anytime improvement";
+    type Params = RrtStarParams;
+    fn from_params(params: RrtStarParams) -> Result<Self, PlanError> {
+        Self::new(params)
+    }
+}
+
+impl RegisteredPlanner for RrtConnect {
+    const NAME: &'static str = "rrt-connect";
+    const SUMMARY: &'static str = "RRT-Connect: two trees grown towards each other";
+    type Params = RrtConnectParams;
+    fn from_params(params: RrtConnectParams) -> Result<Self, PlanError> {
+        Self::new(params)
+    }
+}
+
+impl RegisteredPlanner for Prm {
+    const NAME: &'static str = "prm";
+    const SUMMARY: &'static str =
+        "PRM: nodes, maximum neighbour distance and count (Tables 2.1, 7.2)";
+    type Params = PrmParams;
+    fn from_params(params: PrmParams) -> Result<Self, PlanError> {
+        Self::new(params)
+    }
+}
+
+impl RegisteredPlanner for PrmStar {
+    const NAME: &'static str = "prm-star";
+    const SUMMARY: &'static str = "PRM*: Karaman-Frazzoli connection radius";
+    type Params = PrmStarParams;
+    fn from_params(params: PrmStarParams) -> Result<Self, PlanError> {
+        Self::new(params)
+    }
+}
+
+impl RegisteredPlanner for Pfm {
+    const NAME: &'static str = "pfm";
+    const SUMMARY: &'static str =
+        "potential field method: goal attraction + obstacle repulsion (eqs 3.1-3.6), descent";
+    type Params = PfmParams;
+    fn from_params(params: PfmParams) -> Result<Self, PlanError> {
+        Self::new(params)
+    }
+}
+
+impl RegisteredPlanner for Hybrid {
+    const NAME: &'static str = "hybrid";
+    const SUMMARY: &'static str =
+        "hybrid PFM/A*: goal, obstacle and A*-path layers summed (eq 3.7), descent";
+    type Params = HybridParams;
+    fn from_params(params: HybridParams) -> Result<Self, PlanError> {
         Self::new(params)
     }
 }

@@ -11,7 +11,7 @@ use planners::field::{
 use planners::graph::AStar;
 use planners::hybrid::{Hybrid, HybridParams};
 use planners::pfm::{Pfm, PfmParams};
-use planners::{PlanError, Planner, Problem, registry};
+use planners::{PlanError, Planner, Problem, Trace, registry};
 use std::path::PathBuf;
 
 fn fixture(rel: &str) -> PathBuf {
@@ -607,7 +607,9 @@ fn recorded_field_segments_follow_the_force() {
         .unwrap()
         .plan(&problem)
         .unwrap();
-    let arrows = plan.explored.unwrap();
+    let Some(Trace::Field(arrows)) = plan.trace else {
+        panic!("the hybrid records its field: {:?}", plan.trace.is_some());
+    };
     assert!(arrows.len() > map.grid().geometry().len() / 2);
     for [a, b] in arrows.iter().take(50) {
         assert!(((b - a).norm() - 0.8).abs() < 1e-9);
@@ -637,7 +639,8 @@ fn disc_clearance(path: &[Point]) -> Real {
         .fold(Real::INFINITY, Real::min)
 }
 
-/// Two grids (the perform2 issue: `plan_hybrid_leg` moved into the planner): A* plans on
+/// Two grids (the perform2 issue: `plan_hybrid_leg` moved into the planner; issue 11: the
+/// footprint grid is part of the [`Problem`]): A* plans on
 /// the buffered grid (1.5 m buffer + 0.5 m footprint) while the repulsion and the descent
 /// see the footprint grid (0.5 m). With the range of influence starting at the footprint
 /// rather than the buffer's edge, the descent passes closer to the disc than the
@@ -648,14 +651,15 @@ fn hybrid_repelling_from_the_footprint_passes_closer_than_from_the_buffer() {
     let buffered = disc_world(2.0);
     let footprint = disc_world(0.5);
     let problem = Problem::new(&buffered, Point::new(2.0, 8.0), Point::new(28.0, 8.0));
+    let with_footprint = problem.with_footprint(&footprint);
     let hybrid = Hybrid::new(HybridParams::default()).unwrap();
 
     let single = hybrid.plan(&problem).unwrap();
     check_reaches(&single, &problem, &buffered);
-    let two = hybrid.plan_with_footprint(&problem, &footprint).unwrap();
+    let two = hybrid.plan(&with_footprint).unwrap();
     check_reaches(&two, &problem, &footprint);
 
-    let built = hybrid.build_with_footprint(&problem, &footprint).unwrap();
+    let built = hybrid.build(&with_footprint).unwrap();
     assert_eq!(built.field.grid(), &footprint);
     assert_eq!(
         built.astar.waypoints,
@@ -690,12 +694,10 @@ fn hybrid_with_footprint_plans_from_inside_the_buffer() {
         hybrid.plan(&problem),
         Err(PlanError::StartBlocked { .. })
     ));
-    let plan = hybrid.plan_with_footprint(&problem, &footprint).unwrap();
+    let with_footprint = problem.with_footprint(&footprint);
+    let plan = hybrid.plan(&with_footprint).unwrap();
     check_reaches(&plan, &problem, &footprint);
-    let astar = hybrid
-        .build_with_footprint(&problem, &footprint)
-        .unwrap()
-        .astar;
+    let astar = hybrid.build(&with_footprint).unwrap().astar;
     assert!(buffered.point_free(astar.waypoints[0]));
     assert!((astar.waypoints[0] - start).norm() < 1.5);
 }
@@ -711,10 +713,127 @@ fn hybrid_footprint_must_share_the_planning_grid_geometry() {
     let problem = Problem::new(&buffered, Point::new(2.0, 8.0), Point::new(28.0, 8.0));
     let hybrid = Hybrid::new(HybridParams::default()).unwrap();
     assert!(matches!(
-        hybrid.plan_with_footprint(&problem, &other),
+        hybrid.plan(&problem.with_footprint(&other)),
         Err(PlanError::InvalidParameter {
             name: "footprint",
             ..
         })
     ));
+}
+
+/// FNV-1a over the waypoints' coordinate bits: a compact fingerprint of a whole path.
+fn fingerprint(points: &[Point]) -> u64 {
+    let mut h = 0xcbf2_9ce4_8422_2325u64;
+    for p in points {
+        for b in
+            p.x.to_bits()
+                .to_le_bytes()
+                .into_iter()
+                .chain(p.y.to_bits().to_le_bytes())
+        {
+            h ^= b as u64;
+            h = h.wrapping_mul(0x100_0000_01b3);
+        }
+    }
+    h
+}
+
+/// Issue 11 regression: the footprint grid moved from `Hybrid::plan_with_footprint`'s
+/// argument into [`Problem::footprint`], and `Planner::plan` now does what that method did.
+/// Snapshot, not an independent reference: the expected paths are what
+/// `plan_with_footprint(&problem, &footprint)` (no checker) returned at commit 12f1b48,
+/// printed with `{:?}` (shortest round-trip, so exact), on a 12 x 7 map whose buffered
+/// obstacle is 3 x 3 cells and whose footprint obstacle is one cell, and on the disc world.
+#[test]
+fn hybrid_problem_with_a_footprint_gives_the_old_two_grid_path() {
+    let planning = OccupancyGrid::from_ascii(
+        "............\n............\n.....###....\n.....###....\n.....###....\n............\n............",
+        Point::origin(),
+        1.0,
+    )
+    .unwrap();
+    let footprint = OccupancyGrid::from_ascii(
+        "............\n............\n............\n......#.....\n............\n............\n............",
+        Point::origin(),
+        1.0,
+    )
+    .unwrap();
+    let hybrid = Hybrid::new(HybridParams::default()).unwrap();
+    let goal = Point::new(11.5, 3.4);
+    // The start is in the buffer: blocked on the planning grid, free on the footprint.
+    let start = Point::new(5.5, 2.5);
+    assert!(!planning.point_free(start) && footprint.point_free(start));
+    let problem = Problem::new(&planning, start, goal).with_footprint(&footprint);
+    let plan = hybrid.plan(&problem).unwrap();
+    let expected: Vec<Point> = [
+        (5.5, 2.5),
+        (5.467933258593475, 2.2520650809273386),
+        (5.514965447055213, 2.0065289873514662),
+        (5.653414389561803, 1.7983658534424884),
+        (5.859957007647777, 1.6575107970398473),
+        (6.094589440596953, 1.5712111944431342),
+        (6.339248323215194, 1.5198105022688657),
+        (6.587454955221899, 1.4899195700671466),
+        (6.836819740976824, 1.4721093587994387),
+        (7.086608713227073, 1.461839532015885),
+        (7.336564026101613, 1.45711284546074),
+        (7.586563228839157, 1.4564814734684675),
+        (7.836056238039312, 1.4723949382153951),
+        (8.079438268709767, 1.5295367543111913),
+        (8.312312044287049, 1.6204752205858202),
+        (8.531976364094358, 1.7398384754157379),
+        (8.738656940014732, 1.880491024405163),
+        (8.937398724290142, 2.0321541484103927),
+        (9.130225696137336, 2.1912697005360164),
+        (9.318582702104331, 2.355652297860518),
+        (9.503466287217915, 2.523932005358327),
+        (9.685659272464651, 2.6951211292151953),
+        (9.870980459536359, 2.8629187979187063),
+        (10.066302700333269, 3.0189611711705697),
+        (10.277212421458923, 3.1531889236463466),
+        (10.504243822169864, 3.257863386106054),
+        (10.74274999903015, 3.332795379269793),
+        (11.5, 3.4),
+    ]
+    .iter()
+    .map(|&(x, y)| Point::new(x, y))
+    .collect();
+    assert_eq!(plan.waypoints, expected);
+    assert_eq!(plan.length, 7.2602262985561135);
+    assert_eq!((plan.stats.expansions, plan.stats.iterations), (91, 27));
+
+    // Longer paths by count, length and fingerprint.
+    let from_west = Problem::new(&planning, Point::new(0.5, 3.5), goal).with_footprint(&footprint);
+    let buffered = disc_world(2.0);
+    let disc_footprint = disc_world(0.5);
+    let disc = |start| {
+        Problem::new(&buffered, start, Point::new(28.0, 8.0)).with_footprint(&disc_footprint)
+    };
+    for (problem, n, length, print) in [
+        (from_west, 47, 12.169566686724355, 0x3059_9816_90d1_ef08u64),
+        (
+            disc(Point::new(15.0, 7.5 - 3.2)),
+            61,
+            15.701097485742329,
+            0xfd45_8721_207f_1945,
+        ),
+        (
+            disc(Point::new(2.0, 8.0)),
+            112,
+            28.450273759624015,
+            0x1cc3_81e1_df3b_d131,
+        ),
+    ] {
+        let plan = hybrid.plan(&problem).unwrap();
+        assert_eq!(
+            (
+                plan.waypoints.len(),
+                plan.length,
+                fingerprint(&plan.waypoints)
+            ),
+            (n, length, print),
+            "from {:?}",
+            problem.start
+        );
+    }
 }

@@ -2,7 +2,7 @@
 
 use grid::{OccupancyGrid, Point};
 use planners::registry::{self, PLANNERS, RegistryError};
-use planners::{PlanError, Problem};
+use planners::{PlanError, Problem, Trace};
 
 #[test]
 fn every_entry_builds_with_defaults_and_names_agree() {
@@ -118,5 +118,59 @@ fn build_from_toml_table() {
     assert!(matches!(
         registry::build_from_table("theta-star", &table),
         Err(RegistryError::UnknownParameter { .. })
+    ));
+}
+
+/// Issue 11: what `perform-cli plan --svg` draws comes from the trait, not from a list of
+/// planner names. `plan_traced` returns `plan`'s path and the trace the planner kind
+/// implies: trees for the RRTs, roadmaps for the PRMs, fields for pfm and the hybrid,
+/// nothing for the graph searches (whose expansions only `record_explored` records).
+#[test]
+fn plan_traced_keeps_the_path_and_traces_by_kind() {
+    // One blocked cell, beyond the fields' 5 m range of influence from the straight line.
+    let grid = OccupancyGrid::from_ascii(
+        "..#.................\n\
+         ....................\n\
+         ....................\n\
+         ....................\n\
+         ....................\n\
+         ....................\n\
+         ....................\n\
+         ....................",
+        Point::origin(),
+        1.0,
+    )
+    .unwrap();
+    let p = Problem::new(&grid, Point::new(0.5, 0.5), Point::new(19.5, 3.5));
+    for entry in PLANNERS {
+        let planner = entry.build(&[]).unwrap();
+        let plain = planner.plan(&p).unwrap();
+        let traced = planner.plan_traced(&p).unwrap();
+        assert_eq!(traced.waypoints, plain.waypoints, "{}", entry.name);
+        assert_eq!(traced.length, plain.length, "{}", entry.name);
+        assert!(plain.trace.is_none(), "{}", entry.name);
+        let kind = match &traced.trace {
+            None => "none",
+            Some(Trace::Tree(_)) => "tree",
+            Some(Trace::Roadmap(_)) => "roadmap",
+            Some(Trace::Field(_)) => "field",
+            Some(_) => "other",
+        };
+        let expected = match entry.name {
+            "rrt" | "rrt-star" | "rrt-connect" => "tree",
+            "prm" | "prm-star" => "roadmap",
+            "pfm" | "hybrid" => "field",
+            _ => "none",
+        };
+        assert_eq!(kind, expected, "{}", entry.name);
+        if let Some(trace) = &traced.trace {
+            assert!(!trace.segments().is_empty(), "{}", entry.name);
+        }
+    }
+    // A graph search's expansions are traced when its parameters ask.
+    let astar = registry::build("astar", &[("record_explored", "true")]).unwrap();
+    assert!(matches!(
+        astar.plan(&p).unwrap().trace,
+        Some(Trace::Tree(ref edges)) if !edges.is_empty()
     ));
 }

@@ -1,12 +1,14 @@
 //! The hybrid PFM/A* planner of the dissertation (section 3.2.1, eq 3.7): the potential
 //! field method's layers plus a layer attracting every cell to the A* path.
 
-use crate::field::{FieldLayer, GoalAttraction, LayeredField, ObstacleRepulsion, PathAttraction};
+use super::layer::FieldLayer;
+use super::layered::LayeredField;
+use super::layers::{GoalAttraction, ObstacleRepulsion, PathAttraction};
+use super::pfm::{PfmParams, descend};
+use crate::check::{check_endpoints, check_non_negative, check_positive, check_steps};
 use crate::graph::{AStar, AStarParams};
-use crate::pfm::{PfmParams, check_gain, check_steps, descend};
-use crate::sampling::{check_endpoints, check_positive, checker_of};
 use crate::{Plan, PlanError, PlanStats, Planner, Problem};
-use grid::{CollisionChecker, OccupancyGrid, Point, Real};
+use grid::{OccupancyGrid, Point, Real};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -42,8 +44,9 @@ pub struct HybridParams {
     pub trap_radius: Real,
     /// Whether the map's outer edge repels like an obstacle. Default false.
     pub repel_boundary: bool,
-    /// Record the sampled field in [`Plan::explored`] as one segment per cell (centre, 0.8
-    /// cell along the force) for drawing as arrows. Default false.
+    /// Record the sampled field in [`Plan::trace`] ([`crate::Trace::Field`]) as one segment
+    /// per cell (centre, 0.8 cell along the force) for drawing as arrows. Default false;
+    /// [`Planner::plan_traced`] records it regardless.
     pub record_explored: bool,
 }
 
@@ -75,8 +78,8 @@ impl HybridParams {
     /// [`PlanError::InvalidParameter`] naming the first bad field.
     pub fn validate(&self) -> Result<(), PlanError> {
         self.pfm().validate()?;
-        check_gain("k_a", self.k_a)?;
-        check_gain("astar_connection_distance", self.astar_connection_distance)?;
+        check_non_negative("k_a", self.k_a)?;
+        check_non_negative("astar_connection_distance", self.astar_connection_distance)?;
         check_positive("waypoint_spacing", self.waypoint_spacing)?;
         check_steps("max_steps", self.max_steps)?;
         Ok(())
@@ -115,6 +118,11 @@ pub struct HybridField {
 /// the start is the plan. The field is also the vehicle's heading matrix
 /// ([`LayeredField::heading_matrix`]) and updates in real time when obstacles are detected
 /// ([`LayeredField::add_obstacles`]).
+///
+/// Give the problem a footprint grid ([`Problem::with_footprint`]) on a map with a safety
+/// buffer: A* then plans on the buffered grid while the repulsion and the descent's
+/// collision check use the obstacles grown by the vehicle radius alone (see
+/// [`Hybrid::build`]).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Hybrid {
     params: HybridParams,
@@ -135,34 +143,26 @@ impl Hybrid {
         &self.params
     }
 
-    /// Plans A* on the problem's grid and builds the layered field around its path; the
-    /// repulsion (eq 3.6) acts on the same grid. See [`Hybrid::build_with_footprint`] for
-    /// repulsion from a separate grid.
+    /// Plans A* on `problem.grid` and builds the layered field around its path. Without a
+    /// footprint grid the repulsion (eq 3.6) acts on the same grid.
+    ///
+    /// With [`Problem::footprint`] the repulsion measures `d_o` from the footprint grid
+    /// (the obstacles grown by the vehicle's footprint radius alone) while A* plans on
+    /// `problem.grid` (the configuration space: obstacles grown by a safety buffer as
+    /// well). Section 3.2.1 inflates the configuration space for A* so that its path keeps
+    /// off the obstacles, and measures the repulsion from "the obstacle"; repelling from
+    /// the buffered grid would count the buffer twice, the range of influence starting at
+    /// the buffer's edge. The field then lives on the footprint grid: add detected
+    /// obstacles to it ([`LayeredField::add_obstacles`]) grown by the footprint radius. A
+    /// start inside `problem.grid`'s obstacles (a vehicle that drifted into the buffer) is
+    /// allowed: A* then starts from the nearest free cell centre, and the path layer leads
+    /// from the start to it.
     ///
     /// # Errors
-    /// A*'s errors (start or goal blocked, no path) and bad inputs.
-    pub fn build(&self, problem: &Problem<'_>) -> Result<HybridField, PlanError> {
-        self.build_on(problem, None)
-    }
-
-    /// Like [`Hybrid::build`], but the obstacle repulsion (eq 3.6) measures `d_o` from
-    /// `footprint` (typically the obstacles grown by the vehicle's footprint radius alone)
-    /// while A* plans on `problem.grid` (the configuration space: obstacles grown by a
-    /// safety buffer as well). Section 3.2.1 inflates the configuration space for A* so
-    /// that its path keeps off the obstacles, and measures the repulsion from "the
-    /// obstacle"; repelling from the buffered grid would count the buffer twice, the range
-    /// of influence starting at the buffer's edge. The field lives on `footprint`: add
-    /// detected obstacles to it ([`LayeredField::add_obstacles`]) grown by the footprint
-    /// radius.
-    ///
-    /// A start inside `problem.grid`'s obstacles (a vehicle that drifted into the buffer)
-    /// is allowed: A* then starts from the nearest free cell centre, and the path layer
-    /// leads from the start to it.
-    ///
-    /// # Errors
-    /// [`PlanError::StartBlocked`] when no free cell of `problem.grid` lies within 50
-    /// cells of the start; [`PlanError::InvalidParameter`] when `footprint`'s geometry
-    /// differs from `problem.grid`'s; otherwise as [`Hybrid::build`].
+    /// A*'s errors (start or goal blocked, no path) and bad inputs. With a footprint grid:
+    /// [`PlanError::StartBlocked`] when no free cell of `problem.grid` lies within 50 cells
+    /// of the start; [`PlanError::InvalidParameter`] when the footprint grid's geometry
+    /// differs from `problem.grid`'s.
     ///
     /// # Example
     /// ```
@@ -177,21 +177,20 @@ impl Hybrid {
     /// let footprint = OccupancyGrid::from_ascii(
     ///     "..........\n..........\n.....#....\n..........\n..........", Point::origin(), 1.0,
     /// )?;
-    /// let problem = Problem::new(&planning, Point::new(0.5, 2.5), Point::new(9.5, 2.5));
+    /// let problem = Problem::new(&planning, Point::new(0.5, 2.5), Point::new(9.5, 2.5))
+    ///     .with_footprint(&footprint);
     /// let hybrid = Hybrid::new(HybridParams::default())?;
-    /// let built = hybrid.build_with_footprint(&problem, &footprint)?;
+    /// let built = hybrid.build(&problem)?;
     /// assert_eq!(built.field.grid(), &footprint);
     /// // A* kept to the buffered grid.
     /// let cell = |p| planning.geometry().world_to_cell(p).unwrap();
     /// assert!(built.astar.waypoints.iter().all(|&p| planning.is_free(cell(p))));
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
-    pub fn build_with_footprint(
-        &self,
-        problem: &Problem<'_>,
-        footprint: &OccupancyGrid,
-    ) -> Result<HybridField, PlanError> {
-        if footprint.geometry() != problem.grid.geometry() {
+    pub fn build(&self, problem: &Problem<'_>) -> Result<HybridField, PlanError> {
+        if let Some(footprint) = problem.footprint
+            && footprint.geometry() != problem.grid.geometry()
+        {
             return Err(PlanError::InvalidParameter {
                 name: "footprint",
                 value: format!(
@@ -202,33 +201,23 @@ impl Hybrid {
                 reason: "the footprint grid must have the planning grid's geometry",
             });
         }
-        self.build_on(problem, Some(footprint))
+        self.build_on(problem, problem.footprint)
     }
 
-    /// Plans as [`Planner::plan`] does, with the repulsion from `footprint` (see
-    /// [`Hybrid::build_with_footprint`]). The descent starts at `problem.start` (or, if
-    /// that is inside `footprint`'s obstacles, at the nearest free cell centre of
+    /// [`Planner::plan`] with a footprint grid: the descent starts at `problem.start` (or,
+    /// if that is inside `footprint`'s obstacles, at the nearest free cell centre of
     /// `footprint`, the plan still beginning at the start) and is checked against
-    /// `footprint`, or against `problem.checker` when one is given: it may enter the
-    /// buffer, where the repulsion keeps it out unless it must, but not the footprint.
-    ///
-    /// # Errors
-    /// As [`Hybrid::build_with_footprint`]; [`PlanError::LocalMinimum`],
-    /// [`PlanError::Oscillation`] or [`PlanError::BudgetExhausted`] when the descent does
-    /// not reach the goal.
-    pub fn plan_with_footprint(
+    /// `footprint`, not `problem.checker`: it may enter the buffer, where the repulsion
+    /// keeps it out unless it must, but not the footprint.
+    fn plan_on_footprint(
         &self,
         problem: &Problem<'_>,
         footprint: &OccupancyGrid,
+        started: Instant,
     ) -> Result<Plan, PlanError> {
-        let started = Instant::now();
         problem.validate()?;
-        let built = self.build_with_footprint(problem, footprint)?;
-        let checker: &dyn CollisionChecker = match problem.checker {
-            Some(c) => c,
-            None => footprint,
-        };
-        let start = if checker.point_free(problem.start) {
+        let built = self.build(problem)?;
+        let start = if footprint.point_free(problem.start) {
             problem.start
         } else {
             footprint
@@ -243,7 +232,7 @@ impl Hybrid {
             &built.field,
             &Problem {
                 start,
-                checker: Some(checker),
+                checker: Some(footprint),
                 ..*problem
             },
             &self.params.pfm().streamline(problem.goal_tolerance),
@@ -256,7 +245,7 @@ impl Hybrid {
             waypoints.append(&mut plan.waypoints);
             dedup(&mut waypoints);
             plan = Plan {
-                explored: plan.explored,
+                trace: plan.trace,
                 ..Plan::from_waypoints(waypoints, plan.stats)
             };
         }
@@ -287,6 +276,7 @@ impl Hybrid {
         };
         let grid_problem = Problem {
             checker: None,
+            footprint: None,
             goal_tolerance: 0.0,
             start: astar_start,
             ..*problem
@@ -331,11 +321,16 @@ impl Planner for Hybrid {
         "hybrid"
     }
 
-    /// Plans with the repulsion on the problem's own grid (single-grid behaviour; see
-    /// [`Hybrid::plan_with_footprint`] for a separate footprint grid).
+    /// Plans A*, builds the field ([`Hybrid::build`]) and follows it from the start. With
+    /// [`Problem::footprint`] the repulsion comes from the footprint grid and the descent
+    /// is checked against it (see [`Hybrid::build`]); otherwise both use the problem's own
+    /// grid, the descent checked by `problem.checker` when given.
     fn plan(&self, problem: &Problem<'_>) -> Result<Plan, PlanError> {
         let started = Instant::now();
-        check_endpoints(problem, checker_of(problem))?;
+        if let Some(footprint) = problem.footprint {
+            return self.plan_on_footprint(problem, footprint, started);
+        }
+        check_endpoints(problem, problem.collision_checker())?;
         let built = self.build(problem)?;
         let stats = PlanStats {
             expansions: built.astar.stats.expansions + built.field.forces().len() as u64,
@@ -350,14 +345,10 @@ impl Planner for Hybrid {
             started,
         )
     }
-}
 
-impl crate::registry::RegisteredPlanner for Hybrid {
-    const NAME: &'static str = "hybrid";
-    const SUMMARY: &'static str =
-        "hybrid PFM/A*: goal, obstacle and A*-path layers summed (eq 3.7), descent";
-    type Params = HybridParams;
-    fn from_params(params: HybridParams) -> Result<Self, PlanError> {
-        Self::new(params)
+    fn plan_traced(&self, problem: &Problem<'_>) -> Result<Plan, PlanError> {
+        let mut traced = self.clone();
+        traced.params.record_explored = true;
+        traced.plan(problem)
     }
 }

@@ -1,37 +1,14 @@
 //! The field layers: goal attraction, obstacle repulsion, A*-path attraction, currents and
 //! keep-out zones.
 
-use super::{CellBox, FieldLayer, bilinear};
+use super::layer::{CellBox, FieldLayer, bilinear};
 use crate::PlanError;
-use crate::sampling::index::PointIndex;
+use crate::check::{check_non_negative, check_positive};
+use crate::index::PointIndex;
 use grid::{
     Cell, DistanceField, DistanceParams, GridGeometry, Obstacle, OccupancyGrid, Point, Real,
     Vector, na, parry,
 };
-
-fn check_gain(name: &'static str, value: Real) -> Result<(), PlanError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(())
-    } else {
-        Err(PlanError::InvalidParameter {
-            name,
-            value: value.to_string(),
-            reason: "must be a finite number >= 0",
-        })
-    }
-}
-
-fn check_range(name: &'static str, value: Real) -> Result<(), PlanError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(PlanError::InvalidParameter {
-            name,
-            value: value.to_string(),
-            reason: "must be a finite number > 0",
-        })
-    }
-}
 
 /// Attraction to the goal, eq 3.5: `F = alpha d_g`, the vector from the point to the goal
 /// scaled by `alpha` (the negative gradient of the parabolic well `alpha d_g^2 / 2`, eq 3.2).
@@ -49,7 +26,7 @@ impl GoalAttraction {
     /// [`PlanError::InvalidParameter`] for a negative or non-finite gain;
     /// [`PlanError::NonFinite`] for a non-finite goal.
     pub fn new(goal: Point, alpha: Real) -> Result<Self, PlanError> {
-        check_gain("alpha", alpha)?;
+        check_non_negative("alpha", alpha)?;
         if !(goal.x.is_finite() && goal.y.is_finite()) {
             return Err(PlanError::NonFinite { what: "goal" });
         }
@@ -122,8 +99,8 @@ impl ObstacleRepulsion {
         influence: Real,
         boundary_is_obstacle: bool,
     ) -> Result<Self, PlanError> {
-        check_gain("beta", beta)?;
-        check_range("influence", influence)?;
+        check_non_negative("beta", beta)?;
+        check_positive("influence", influence)?;
         let mut layer = Self {
             geometry: *grid.geometry(),
             beta,
@@ -294,8 +271,8 @@ impl PathAttraction {
     /// [`PlanError::InvalidParameter`] for a bad gain, a non-positive spacing or an empty
     /// path; [`PlanError::NonFinite`] for a non-finite waypoint.
     pub fn new(path: &[Point], k_a: Real, spacing: Real) -> Result<Self, PlanError> {
-        check_gain("k_a", k_a)?;
-        check_range("waypoint_spacing", spacing)?;
+        check_non_negative("k_a", k_a)?;
+        check_positive("waypoint_spacing", spacing)?;
         if path.is_empty() {
             return Err(PlanError::InvalidParameter {
                 name: "path",
@@ -474,9 +451,9 @@ impl KeepOutZone {
         range: Real,
         min_distance: Real,
     ) -> Result<Self, PlanError> {
-        check_gain("gain", gain)?;
-        check_range("range", range)?;
-        check_range("min_distance", min_distance)?;
+        check_non_negative("gain", gain)?;
+        check_positive("range", range)?;
+        check_positive("min_distance", min_distance)?;
         let (iso, shape) = zone.to_parry().map_err(|_| PlanError::InvalidParameter {
             name: "zone",
             value: zone.kind().to_string(),

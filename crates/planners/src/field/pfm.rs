@@ -1,8 +1,11 @@
 //! The potential field method (Khatib 1986; the dissertation's eqs 3.1-3.6) as a planner.
 
-use crate::field::{FieldLayer, GoalAttraction, LayeredField, ObstacleRepulsion, StreamlineParams};
-use crate::sampling::{check_endpoints, check_positive, checker_of};
-use crate::{Plan, PlanError, PlanStats, Planner, Problem};
+use super::layer::FieldLayer;
+use super::layered::LayeredField;
+use super::layers::{GoalAttraction, ObstacleRepulsion};
+use super::streamline::StreamlineParams;
+use crate::check::{check_endpoints, check_non_negative, check_positive, check_steps};
+use crate::{Plan, PlanError, PlanStats, Planner, Problem, Trace};
 use grid::{Point, Real};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
@@ -33,8 +36,9 @@ pub struct PfmParams {
     pub trap_radius: Real,
     /// Whether the map's outer edge repels like an obstacle. Default false.
     pub repel_boundary: bool,
-    /// Record the sampled field in [`Plan::explored`] for drawing as arrows: one segment per
-    /// cell from its centre, 0.8 cell long along the force direction. Default false.
+    /// Record the sampled field in [`Plan::trace`] ([`Trace::Field`]) for drawing as
+    /// arrows: one segment per cell from its centre, 0.8 cell long along the force
+    /// direction. Default false; [`Planner::plan_traced`] records it regardless.
     pub record_explored: bool,
 }
 
@@ -55,44 +59,20 @@ impl Default for PfmParams {
     }
 }
 
-pub(crate) fn check_gain(name: &'static str, value: Real) -> Result<(), PlanError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(())
-    } else {
-        Err(PlanError::InvalidParameter {
-            name,
-            value: value.to_string(),
-            reason: "must be a finite number >= 0",
-        })
-    }
-}
-
-pub(crate) fn check_steps(name: &'static str, value: u64) -> Result<(), PlanError> {
-    if (1..=100_000_000).contains(&value) {
-        Ok(())
-    } else {
-        Err(PlanError::InvalidParameter {
-            name,
-            value: value.to_string(),
-            reason: "must be at least 1 and at most 100000000",
-        })
-    }
-}
-
 impl PfmParams {
     /// Checks every field's range.
     ///
     /// # Errors
     /// [`PlanError::InvalidParameter`] naming the first bad field.
     pub fn validate(&self) -> Result<(), PlanError> {
-        check_gain("alpha", self.alpha)?;
-        check_gain("beta", self.beta)?;
+        check_non_negative("alpha", self.alpha)?;
+        check_non_negative("beta", self.beta)?;
         check_positive("influence", self.influence)?;
         check_positive("step_size", self.step_size)?;
         check_steps("max_steps", self.max_steps)?;
-        check_gain("goal_radius", self.goal_radius)?;
+        check_non_negative("goal_radius", self.goal_radius)?;
         check_steps("stall_steps", self.stall_steps)?;
-        check_gain("trap_radius", self.trap_radius)?;
+        check_non_negative("trap_radius", self.trap_radius)?;
         Ok(())
     }
 
@@ -135,8 +115,12 @@ pub(crate) fn descend(
     record: bool,
     started: Instant,
 ) -> Result<Plan, PlanError> {
-    let checker = checker_of(problem);
-    let line = field.streamline(problem.start, problem.goal, params, checker);
+    let line = field.streamline(
+        problem.start,
+        problem.goal,
+        params,
+        problem.collision_checker(),
+    );
     if let Some(e) = line.error(problem.goal, params.max_steps) {
         return Err(e);
     }
@@ -144,7 +128,7 @@ pub(crate) fn descend(
     stats.wall_time = started.elapsed();
     let mut plan = Plan::from_waypoints(line.points, stats);
     if record {
-        plan.explored = Some(field_segments(field));
+        plan.trace = Some(Trace::Field(field_segments(field)));
     }
     Ok(plan)
 }
@@ -156,7 +140,7 @@ pub(crate) fn descend(
 /// A classic failure mode is reported as such: trapped where attraction and repulsion
 /// cancel (a U-shaped obstacle, the mouth of a narrow passage) is
 /// [`PlanError::LocalMinimum`] with the point; bouncing without progress is
-/// [`PlanError::Oscillation`]. See [`crate::hybrid::Hybrid`] for the dissertation's cure.
+/// [`PlanError::Oscillation`]. See [`super::Hybrid`] for the dissertation's cure.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Pfm {
     params: PfmParams,
@@ -211,7 +195,7 @@ impl Planner for Pfm {
 
     fn plan(&self, problem: &Problem<'_>) -> Result<Plan, PlanError> {
         let started = Instant::now();
-        check_endpoints(problem, checker_of(problem))?;
+        check_endpoints(problem, problem.collision_checker())?;
         let field = self.field(problem)?;
         let stats = PlanStats {
             expansions: field.forces().len() as u64,
@@ -226,14 +210,10 @@ impl Planner for Pfm {
             started,
         )
     }
-}
 
-impl crate::registry::RegisteredPlanner for Pfm {
-    const NAME: &'static str = "pfm";
-    const SUMMARY: &'static str =
-        "potential field method: goal attraction + obstacle repulsion (eqs 3.1-3.6), descent";
-    type Params = PfmParams;
-    fn from_params(params: PfmParams) -> Result<Self, PlanError> {
-        Self::new(params)
+    fn plan_traced(&self, problem: &Problem<'_>) -> Result<Plan, PlanError> {
+        let mut traced = self.clone();
+        traced.params.record_explored = true;
+        traced.plan(problem)
     }
 }

@@ -8,6 +8,7 @@ use super::space::{
     CornerRule, DIAGONAL_UNIT, DIRS, NONE, Node, ORTHOGONAL_MASK, PackedNode, SearchContext,
     SearchGrid, UNIT, UNIT_F, cost_factor, move_cost,
 };
+use crate::check::check_non_negative;
 use crate::{Plan, PlanError, Planner, Problem};
 use grid::{Cell, GridGeometry, Point, Real, Vector};
 use serde::{Deserialize, Serialize};
@@ -159,7 +160,8 @@ pub struct AStarParams {
     /// Shortcut the path by line of sight after the search (the result is free and no
     /// longer, but no longer optimal for the cost layer). Default false.
     pub smooth: bool,
-    /// Record the explored edges in [`Plan::explored`] for drawing. Default false.
+    /// Record the explored edges in [`Plan::trace`] ([`Trace::Tree`](crate::Trace::Tree))
+    /// for drawing. Default false.
     pub record_explored: bool,
 }
 
@@ -178,18 +180,6 @@ impl Default for AStarParams {
             smooth: false,
             record_explored: false,
         }
-    }
-}
-
-pub(crate) fn check_non_negative(name: &'static str, value: Real) -> Result<(), PlanError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(())
-    } else {
-        Err(PlanError::InvalidParameter {
-            name,
-            value: value.to_string(),
-            reason: "must be a finite number >= 0",
-        })
     }
 }
 
@@ -325,7 +315,8 @@ pub struct DijkstraParams {
     pub every_cell: bool,
     /// Shortcut the path by line of sight after the search. Default false.
     pub smooth: bool,
-    /// Record the explored edges in [`Plan::explored`]. Default false.
+    /// Record the explored edges in [`Plan::trace`] ([`Trace::Tree`](crate::Trace::Tree)).
+    /// Default false.
     pub record_explored: bool,
 }
 

@@ -37,8 +37,8 @@ pub struct JpsParams {
     pub every_cell: bool,
     /// Shortcut the path by line of sight after the search. Default false.
     pub smooth: bool,
-    /// Record the explored edges (jump point to jump point) in [`Plan::explored`]. Default
-    /// false.
+    /// Record the explored edges (jump point to jump point) in [`Plan::trace`]
+    /// ([`Trace::Tree`](crate::Trace::Tree)). Default false.
     pub record_explored: bool,
 }
 

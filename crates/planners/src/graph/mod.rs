@@ -38,6 +38,7 @@
 
 mod astar;
 mod jps;
+mod open;
 mod query;
 mod space;
 mod theta;

@@ -3,7 +3,7 @@
 
 use super::space::{CornerRule, NONE, SearchContext, SearchGrid, UNIT_F};
 use crate::path::shortcut;
-use crate::{Plan, PlanError, PlanStats, Problem};
+use crate::{Plan, PlanError, PlanStats, Problem, Trace};
 use grid::{Cell, CollisionChecker, GridGeometry, Point, Real};
 use std::time::Instant;
 
@@ -226,10 +226,12 @@ pub(crate) fn plan_world(
         iterations: path.iterations,
     };
     let mut plan = Plan::from_waypoints(waypoints, stats);
-    plan.explored = path.explored.map(|e| {
-        e.into_iter()
-            .map(|(a, b)| [geo.cell_center(a), geo.cell_center(b)])
-            .collect()
+    plan.trace = path.explored.map(|e| {
+        Trace::Tree(
+            e.into_iter()
+                .map(|(a, b)| [geo.cell_center(a), geo.cell_center(b)])
+                .collect(),
+        )
     });
     Ok(plan)
 }

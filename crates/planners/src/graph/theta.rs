@@ -1,13 +1,13 @@
 //! Any-angle search: Theta* (Nash, Daniel, Koenig and Felner 2007) and Lazy Theta* (Nash,
 //! Koenig and Tovey 2010), with exact grid line of sight between cell centres.
 
-use super::astar::check_non_negative;
 use super::query::{
     CellPath, Found, GridSearch, Output, budget_error, endpoints, finish, plan_world, reconstruct,
 };
 use super::space::{
     CornerRule, DIAGONAL_UNIT, NONE, Node, SearchContext, SearchGrid, UNIT, UNIT_F,
 };
+use crate::check::check_non_negative;
 use crate::{Plan, PlanError, Planner, Problem};
 use grid::{Cell, CollisionChecker, Real};
 use serde::{Deserialize, Serialize};
@@ -47,7 +47,8 @@ pub struct ThetaStarParams {
     pub max_expansions: u64,
     /// Shortcut the path by line of sight after the search. Default false.
     pub smooth: bool,
-    /// Record the explored edges (parent to node) in [`Plan::explored`]. Default false.
+    /// Record the explored edges (parent to node) in [`Plan::trace`]
+    /// ([`Trace::Tree`](crate::Trace::Tree)). Default false.
     pub record_explored: bool,
 }
 
@@ -229,6 +230,35 @@ fn theta_search(
     Ok(finish(grid, found, 0.0))
 }
 
+/// Lazy Theta*'s SetVertex repair: the closed neighbour `m` of `n` (legal moves `mask`)
+/// with a free step to `n` that gives `n` the smallest cost, as `(g(m) + step, m)`;
+/// `(u64::MAX, NONE)` if there is none.
+#[inline]
+fn best_closed_neighbour(
+    ctx: &SearchContext,
+    mask: u8,
+    offsets: &[isize; 8],
+    closed: u32,
+    n: u32,
+    step_ok: &impl Fn(u32, u32) -> bool,
+) -> (u64, u32) {
+    let mut best = (u64::MAX, NONE);
+    let mut bits = mask;
+    while bits != 0 {
+        let d = bits.trailing_zeros() as usize;
+        bits &= bits - 1;
+        let m = (n as isize + offsets[d]) as u32;
+        let nb = ctx.nodes[m as usize];
+        if nb.stamp == closed && step_ok(m, n) {
+            let step = if d < 4 { UNIT } else { DIAGONAL_UNIT };
+            if nb.g + step < best.0 {
+                best = (nb.g + step, m);
+            }
+        }
+    }
+    best
+}
+
 /// Theta* and Lazy Theta*. `los(a, b)` decides line of sight between any two cells,
 /// `step_ok(a, b)` whether a legal one-cell move is also free (always true with grid line
 /// of sight, where the move masks already decide).
@@ -282,20 +312,8 @@ fn theta_loop(
             // expanded neighbour (there is one: the node that generated n).
             let parent = ctx.nodes[n as usize].parent;
             if parent != NONE && !los(parent, n) {
-                let mut best = (u64::MAX, NONE);
-                let mut bits = masks[n as usize];
-                while bits != 0 {
-                    let d = bits.trailing_zeros() as usize;
-                    bits &= bits - 1;
-                    let m = (n as isize + offsets[d]) as u32;
-                    let nb = ctx.nodes[m as usize];
-                    if nb.stamp == closed && step_ok(m, n) {
-                        let step = if d < 4 { UNIT } else { DIAGONAL_UNIT };
-                        if nb.g + step < best.0 {
-                            best = (nb.g + step, m);
-                        }
-                    }
-                }
+                let best =
+                    best_closed_neighbour(ctx, masks[n as usize], &offsets, closed, n, &step_ok);
                 debug_assert!(best.1 != NONE, "cannot fail: the generating node is closed");
                 let node = &mut ctx.nodes[n as usize];
                 node.g = best.0;

@@ -1,11 +1,9 @@
 //! Rapidly-exploring random tree (LaValle 1998; the dissertation's Algorithm 2).
 
-use super::index::PointIndex;
-use super::{
-    BoxSampler, MAX_NODES, Reach, check_count, check_endpoints, check_positive, check_probability,
-    checker_of, rng_from_seed, steer, trace_to_root,
-};
-use crate::{Plan, PlanError, PlanStats, Planner, Problem};
+use super::primitives::{BoxSampler, Reach, rng_from_seed, steer, trace_to_root};
+use crate::check::{check_count, check_endpoints, check_positive, check_probability};
+use crate::index::PointIndex;
+use crate::{Plan, PlanError, PlanStats, Planner, Problem, Trace};
 use grid::{Point, Real};
 use rand::RngExt;
 use serde::{Deserialize, Serialize};
@@ -25,7 +23,8 @@ pub struct RrtParams {
     pub goal_bias: Real,
     /// Random seed. Default 0.
     pub seed: u64,
-    /// Record the tree's edges in [`Plan::explored`] for drawing. Default false.
+    /// Record the tree's edges in [`Plan::trace`] ([`Trace::Tree`]) for drawing. Default
+    /// false; [`Planner::plan_traced`] records them regardless.
     pub record_explored: bool,
 }
 
@@ -48,7 +47,7 @@ impl RrtParams {
     /// [`PlanError::InvalidParameter`] naming the first bad field.
     pub fn validate(&self) -> Result<(), PlanError> {
         check_positive("connection_distance", self.connection_distance)?;
-        check_count("iterations", self.iterations, MAX_NODES)?;
+        check_count("iterations", self.iterations)?;
         check_probability("goal_bias", self.goal_bias)?;
         Ok(())
     }
@@ -92,7 +91,7 @@ impl Planner for Rrt {
 
     fn plan(&self, problem: &Problem<'_>) -> Result<Plan, PlanError> {
         let started = Instant::now();
-        let checker = checker_of(problem);
+        let checker = problem.collision_checker();
         check_endpoints(problem, checker)?;
         let p = &self.params;
         let (start, goal) = (problem.start, problem.goal);
@@ -123,7 +122,7 @@ impl Planner for Rrt {
             stats.expansions = nodes.len() as u64 - 1;
             stats.wall_time = started.elapsed();
             let mut plan = Plan::from_waypoints(waypoints, stats);
-            plan.explored = explored;
+            plan.trace = explored.map(Trace::Tree);
             plan
         };
 
@@ -192,5 +191,11 @@ impl Planner for Rrt {
             budget: p.iterations,
             unit: "iterations",
         })
+    }
+
+    fn plan_traced(&self, problem: &Problem<'_>) -> Result<Plan, PlanError> {
+        let mut traced = self.clone();
+        traced.params.record_explored = true;
+        traced.plan(problem)
     }
 }

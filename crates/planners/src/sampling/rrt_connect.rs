@@ -1,11 +1,9 @@
 //! RRT-Connect: two trees grown towards each other (Kuffner and LaValle 2000).
 
-use super::index::PointIndex;
-use super::{
-    BoxSampler, MAX_NODES, Reach, check_count, check_endpoints, check_positive, checker_of,
-    rng_from_seed, steer, trace_to_root,
-};
-use crate::{Plan, PlanError, PlanStats, Planner, Problem};
+use super::primitives::{BoxSampler, Reach, rng_from_seed, steer, trace_to_root};
+use crate::check::{check_count, check_endpoints, check_positive};
+use crate::index::PointIndex;
+use crate::{Plan, PlanError, PlanStats, Planner, Problem, Trace};
 use grid::{CollisionChecker, Point, Real};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
@@ -22,7 +20,8 @@ pub struct RrtConnectParams {
     pub iterations: u64,
     /// Random seed. Default 0.
     pub seed: u64,
-    /// Record both trees' edges in [`Plan::explored`] for drawing. Default false.
+    /// Record both trees' edges in [`Plan::trace`] ([`Trace::Tree`]) for drawing. Default
+    /// false; [`Planner::plan_traced`] records them regardless.
     pub record_explored: bool,
 }
 
@@ -44,7 +43,7 @@ impl RrtConnectParams {
     /// [`PlanError::InvalidParameter`] naming the first bad field.
     pub fn validate(&self) -> Result<(), PlanError> {
         check_positive("connection_distance", self.connection_distance)?;
-        check_count("iterations", self.iterations, MAX_NODES)?;
+        check_count("iterations", self.iterations)?;
         Ok(())
     }
 }
@@ -196,7 +195,7 @@ impl Planner for RrtConnect {
 
     fn plan(&self, problem: &Problem<'_>) -> Result<Plan, PlanError> {
         let started = Instant::now();
-        let checker = checker_of(problem);
+        let checker = problem.collision_checker();
         check_endpoints(problem, checker)?;
         let p = &self.params;
         let step = p.connection_distance;
@@ -265,7 +264,13 @@ impl Planner for RrtConnect {
         stats.expansions = (ts.nodes.len() + tg.nodes.len() - 2) as u64;
         stats.wall_time = started.elapsed();
         let mut plan = Plan::from_waypoints(waypoints, stats);
-        plan.explored = explored;
+        plan.trace = explored.map(Trace::Tree);
         Ok(plan)
+    }
+
+    fn plan_traced(&self, problem: &Problem<'_>) -> Result<Plan, PlanError> {
+        let mut traced = self.clone();
+        traced.params.record_explored = true;
+        traced.plan(problem)
     }
 }

@@ -1,12 +1,10 @@
 //! RRT*: asymptotically optimal RRT with rewiring (Karaman and Frazzoli 2011).
 
-use super::index::PointIndex;
-use super::{
-    BoxSampler, MAX_NODES, check_count, check_endpoints, check_positive, check_probability,
-    checker_of, rng_from_seed, steer, trace_to_root,
-};
-use crate::{Plan, PlanError, PlanStats, Planner, Problem};
-use grid::{CellState, Real};
+use super::primitives::{BoxSampler, rng_from_seed, steer, trace_to_root};
+use crate::check::{check_count, check_endpoints, check_positive, check_probability};
+use crate::index::PointIndex;
+use crate::{Plan, PlanError, PlanStats, Planner, Problem, Trace};
+use grid::{CellState, CollisionChecker, Point, Real};
 use rand::RngExt;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
@@ -33,7 +31,8 @@ pub struct RrtStarParams {
     pub continue_after_goal: bool,
     /// Random seed. Default 0.
     pub seed: u64,
-    /// Record the final tree's edges in [`Plan::explored`] for drawing. Default false.
+    /// Record the final tree's edges in [`Plan::trace`] ([`Trace::Tree`]) for drawing.
+    /// Default false; [`Planner::plan_traced`] records them regardless.
     pub record_explored: bool,
 }
 
@@ -58,7 +57,7 @@ impl RrtStarParams {
     /// [`PlanError::InvalidParameter`] naming the first bad field.
     pub fn validate(&self) -> Result<(), PlanError> {
         check_positive("connection_distance", self.connection_distance)?;
-        check_count("iterations", self.iterations, MAX_NODES)?;
+        check_count("iterations", self.iterations)?;
         check_probability("goal_bias", self.goal_bias)?;
         check_positive("gamma_factor", self.gamma_factor)?;
         Ok(())
@@ -114,38 +113,22 @@ impl RrtStar {
     /// As [`Planner::plan`].
     pub fn solve(&self, problem: &Problem<'_>) -> Result<RrtStarSolution, PlanError> {
         let started = Instant::now();
-        let checker = checker_of(problem);
+        let checker = problem.collision_checker();
         check_endpoints(problem, checker)?;
         let p = &self.params;
         let (start, goal) = (problem.start, problem.goal);
         let step = p.connection_distance;
         let sampler = BoxSampler::new(checker.bounds());
-        let geometry = problem.grid.geometry();
-        let free_area = problem.grid.count(CellState::Free) as Real
-            * geometry.resolution()
-            * geometry.resolution();
-        let free_area = if free_area > 0.0 {
-            free_area
-        } else {
-            sampler.area()
-        };
-        let gamma = p.gamma_factor * (3.0 * free_area / std::f64::consts::PI).sqrt();
-        let radius = |n: usize| {
-            let n = n as Real;
-            if n < 2.0 {
-                step
-            } else {
-                step.min(gamma * (n.ln() / n).sqrt())
-            }
+        let radius = RewireRadius::new(problem, &sampler, p.gamma_factor, step);
+        let link = GoalLink {
+            goal,
+            tolerance: problem.goal_tolerance,
+            step,
+            checker,
         };
 
         let mut rng = rng_from_seed(p.seed);
-        let mut nodes = vec![start];
-        let mut parent = vec![0u32];
-        let mut cost: Vec<Real> = vec![0.0];
-        let mut children: Vec<Vec<u32>> = vec![Vec::new()];
-        let mut index = PointIndex::new();
-        index.add(start, 0);
+        let mut tree = StarTree::new(start);
         // Nodes from which the goal is reached, with the extra cost from the node.
         let mut goal_links: Vec<(u32, Real)> = Vec::new();
         let mut best: Option<(u32, Real)> = None;
@@ -155,12 +138,7 @@ impl RrtStar {
         let mut candidates: Vec<(Real, u32)> = Vec::new();
         let mut stack = Vec::new();
 
-        let d0 = (goal - start).norm();
-        if d0 <= problem.goal_tolerance {
-            goal_links.push((0, 0.0));
-        } else if d0 <= step && checker.segment_free(start, goal) {
-            goal_links.push((0, d0));
-        }
+        link.add(0, start, &mut goal_links);
         if let Some(&(n, extra)) = goal_links.first() {
             best = Some((n, extra));
             history.push((0, extra));
@@ -174,45 +152,41 @@ impl RrtStar {
             } else {
                 sampler.sample(&mut rng)
             };
-            let (nearest, d2) = index
+            let (nearest, d2) = tree
+                .index
                 .nearest(target)
                 .expect("cannot fail: the tree holds the start");
             if d2 == 0.0 {
                 continue;
             }
-            let q_nearest = nodes[nearest as usize];
+            let q_nearest = tree.nodes[nearest as usize];
             let q_new = steer(q_nearest, target, d2.sqrt(), step);
             if !checker.segment_free(q_nearest, q_new) {
                 continue;
             }
-            let r = radius(nodes.len() + 1);
-            index.within(q_new, r, &mut near);
+            let r = radius.at(tree.nodes.len() + 1);
+            tree.index.within(q_new, r, &mut near);
             // Choose the parent: cheapest first, so the first free edge is the best one.
             candidates.clear();
-            candidates.extend(
-                near.iter()
-                    .filter(|&&(_, d2)| d2 > 0.0)
-                    .map(|&(j, _)| (cost[j as usize] + (q_new - nodes[j as usize]).norm(), j)),
-            );
+            candidates.extend(near.iter().filter(|&&(_, d2)| d2 > 0.0).map(|&(j, _)| {
+                (
+                    tree.cost[j as usize] + (q_new - tree.nodes[j as usize]).norm(),
+                    j,
+                )
+            }));
             candidates.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-            let via_nearest = cost[nearest as usize] + (q_new - q_nearest).norm();
+            let via_nearest = tree.cost[nearest as usize] + (q_new - q_nearest).norm();
             let mut chosen = (via_nearest, nearest);
             for &(c, j) in &candidates {
                 if c >= chosen.0 {
                     break;
                 }
-                if j == nearest || checker.segment_free(nodes[j as usize], q_new) {
+                if j == nearest || checker.segment_free(tree.nodes[j as usize], q_new) {
                     chosen = (c, j);
                     break;
                 }
             }
-            let id = nodes.len() as u32;
-            nodes.push(q_new);
-            parent.push(chosen.1);
-            cost.push(chosen.0);
-            children.push(Vec::new());
-            children[chosen.1 as usize].push(id);
-            index.add(q_new, id);
+            let id = tree.add(q_new, chosen.1, chosen.0);
 
             // Rewire the neighbours through the new node where that is cheaper.
             for &(j, d2) in &near {
@@ -221,77 +195,197 @@ impl RrtStar {
                 }
                 // Every edge cost is `(a - b).norm()`, so recomputed costs round the same
                 // way and a cheaper parent never makes a descendant dearer.
-                let through = chosen.0 + (nodes[j as usize] - q_new).norm();
-                if through >= cost[j as usize] || !checker.segment_free(q_new, nodes[j as usize]) {
+                let through = chosen.0 + (tree.nodes[j as usize] - q_new).norm();
+                if through >= tree.cost[j as usize]
+                    || !checker.segment_free(q_new, tree.nodes[j as usize])
+                {
                     continue;
                 }
-                let old = parent[j as usize] as usize;
-                if let Some(pos) = children[old].iter().position(|&c| c == j) {
-                    children[old].swap_remove(pos);
-                }
-                parent[j as usize] = id;
-                children[id as usize].push(j);
-                cost[j as usize] = through;
-                stack.clear();
-                stack.extend_from_slice(&children[j as usize]);
-                while let Some(c) = stack.pop() {
-                    let pc = parent[c as usize] as usize;
-                    cost[c as usize] = cost[pc] + (nodes[c as usize] - nodes[pc]).norm();
-                    stack.extend_from_slice(&children[c as usize]);
-                }
+                tree.reparent(j, id, through, &mut stack);
             }
 
-            let dg = (goal - q_new).norm();
-            if dg <= problem.goal_tolerance {
-                goal_links.push((id, 0.0));
-            } else if dg <= step && checker.segment_free(q_new, goal) {
-                goal_links.push((id, dg));
-            }
-            if let Some(candidate) = goal_links
-                .iter()
-                .map(|&(n, extra)| (n, cost[n as usize] + extra))
-                .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
-                && best.is_none_or(|(_, c)| candidate.1 < c)
+            link.add(id, q_new, &mut goal_links);
+            if let Some((n, total)) = tree.best_link(&goal_links)
+                && best.is_none_or(|(_, c)| total < c)
             {
-                best = Some(candidate);
-                history.push((stats.iterations, candidate.1));
+                best = Some((n, total));
+                history.push((stats.iterations, total));
             }
         }
+        let plan = tree.finish(&goal_links, goal, p, stats, started)?;
+        Ok(RrtStarSolution {
+            plan,
+            cost_history: history,
+        })
+    }
+}
 
+/// The rewiring radius `r(n) = min(step, gamma (ln n / n)^(1/2))`, with `gamma` from the
+/// free area of the problem's grid (the sampling box's area if the grid has no free cell).
+struct RewireRadius {
+    step: Real,
+    gamma: Real,
+}
+
+impl RewireRadius {
+    fn new(problem: &Problem<'_>, sampler: &BoxSampler, gamma_factor: Real, step: Real) -> Self {
+        let geometry = problem.grid.geometry();
+        let free_area = problem.grid.count(CellState::Free) as Real
+            * geometry.resolution()
+            * geometry.resolution();
+        let free_area = if free_area > 0.0 {
+            free_area
+        } else {
+            sampler.area()
+        };
+        Self {
+            step,
+            gamma: gamma_factor * (3.0 * free_area / std::f64::consts::PI).sqrt(),
+        }
+    }
+
+    /// The radius for a tree of `n` nodes.
+    #[inline]
+    fn at(&self, n: usize) -> Real {
+        let n = n as Real;
+        if n < 2.0 {
+            self.step
+        } else {
+            self.step.min(self.gamma * (n.ln() / n).sqrt())
+        }
+    }
+}
+
+/// When a node links to the goal: within the goal tolerance (extra cost 0), or within one
+/// step with a free segment (extra cost the segment's length).
+struct GoalLink<'a> {
+    goal: Point,
+    tolerance: Real,
+    step: Real,
+    checker: &'a dyn CollisionChecker,
+}
+
+impl GoalLink<'_> {
+    /// Records node `id` at `q` in `links` if it links to the goal.
+    #[inline]
+    fn add(&self, id: u32, q: Point, links: &mut Vec<(u32, Real)>) {
+        let d = (self.goal - q).norm();
+        if d <= self.tolerance {
+            links.push((id, 0.0));
+        } else if d <= self.step && self.checker.segment_free(q, self.goal) {
+            links.push((id, d));
+        }
+    }
+}
+
+/// The RRT* tree: nodes, parent links, costs from the root, child lists (to push a
+/// rewiring's saving down a subtree) and the nearest-neighbour index.
+struct StarTree {
+    nodes: Vec<Point>,
+    parent: Vec<u32>,
+    cost: Vec<Real>,
+    children: Vec<Vec<u32>>,
+    index: PointIndex,
+}
+
+impl StarTree {
+    /// The tree holding only `root` (node 0, its own parent).
+    fn new(root: Point) -> Self {
+        let mut index = PointIndex::new();
+        index.add(root, 0);
+        Self {
+            nodes: vec![root],
+            parent: vec![0],
+            cost: vec![0.0],
+            children: vec![Vec::new()],
+            index,
+        }
+    }
+
+    /// Adds `q` as a child of `parent` at `cost` from the root; returns its index.
+    #[inline]
+    fn add(&mut self, q: Point, parent: u32, cost: Real) -> u32 {
+        let id = self.nodes.len() as u32;
+        self.nodes.push(q);
+        self.parent.push(parent);
+        self.cost.push(cost);
+        self.children.push(Vec::new());
+        self.children[parent as usize].push(id);
+        self.index.add(q, id);
+        id
+    }
+
+    /// Makes `id` the parent of `j`, whose cost becomes `through`, and recomputes the
+    /// costs of `j`'s subtree (`stack` is scratch).
+    #[inline]
+    fn reparent(&mut self, j: u32, id: u32, through: Real, stack: &mut Vec<u32>) {
+        let old = self.parent[j as usize] as usize;
+        if let Some(pos) = self.children[old].iter().position(|&c| c == j) {
+            self.children[old].swap_remove(pos);
+        }
+        self.parent[j as usize] = id;
+        self.children[id as usize].push(j);
+        self.cost[j as usize] = through;
+        stack.clear();
+        stack.extend_from_slice(&self.children[j as usize]);
+        while let Some(c) = stack.pop() {
+            let pc = self.parent[c as usize] as usize;
+            self.cost[c as usize] =
+                self.cost[pc] + (self.nodes[c as usize] - self.nodes[pc]).norm();
+            stack.extend_from_slice(&self.children[c as usize]);
+        }
+    }
+
+    /// The goal link of least total cost (node cost + extra), ties to the smaller node:
+    /// `(node, total cost)`.
+    #[inline]
+    fn best_link(&self, links: &[(u32, Real)]) -> Option<(u32, Real)> {
+        links
+            .iter()
+            .map(|&(n, extra)| (n, self.cost[n as usize] + extra))
+            .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
+    }
+
+    /// The plan through the best goal link.
+    fn finish(
+        &self,
+        links: &[(u32, Real)],
+        goal: Point,
+        params: &RrtStarParams,
+        mut stats: PlanStats,
+        started: Instant,
+    ) -> Result<Plan, PlanError> {
         // Rewiring may have lowered the best link's cost since it was recorded: take the
         // current minimum (equal to the plan's length, summed in the same order).
-        let Some((leaf, extra)) = goal_links
+        let Some((leaf, extra)) = links
             .iter()
             .min_by(|a, b| {
-                (cost[a.0 as usize] + a.1)
-                    .total_cmp(&(cost[b.0 as usize] + b.1))
+                (self.cost[a.0 as usize] + a.1)
+                    .total_cmp(&(self.cost[b.0 as usize] + b.1))
                     .then(a.0.cmp(&b.0))
             })
             .copied()
         else {
             return Err(PlanError::BudgetExhausted {
-                budget: p.iterations,
+                budget: params.iterations,
                 unit: "iterations",
             });
         };
-        let mut waypoints = trace_to_root(&nodes, &parent, leaf);
+        let mut waypoints = trace_to_root(&self.nodes, &self.parent, leaf);
         if extra > 0.0 {
             waypoints.push(goal);
         }
-        stats.expansions = nodes.len() as u64 - 1;
+        stats.expansions = self.nodes.len() as u64 - 1;
         stats.wall_time = started.elapsed();
         let mut plan = Plan::from_waypoints(waypoints, stats);
-        if p.record_explored {
-            plan.explored = Some(
-                (1..nodes.len())
-                    .map(|i| [nodes[parent[i] as usize], nodes[i]])
+        if params.record_explored {
+            plan.trace = Some(Trace::Tree(
+                (1..self.nodes.len())
+                    .map(|i| [self.nodes[self.parent[i] as usize], self.nodes[i]])
                     .collect(),
-            );
+            ));
         }
-        Ok(RrtStarSolution {
-            plan,
-            cost_history: history,
-        })
+        Ok(plan)
     }
 }
 
@@ -302,5 +396,11 @@ impl Planner for RrtStar {
 
     fn plan(&self, problem: &Problem<'_>) -> Result<Plan, PlanError> {
         self.solve(problem).map(|s| s.plan)
+    }
+
+    fn plan_traced(&self, problem: &Problem<'_>) -> Result<Plan, PlanError> {
+        let mut traced = self.clone();
+        traced.params.record_explored = true;
+        traced.plan(problem)
     }
 }
