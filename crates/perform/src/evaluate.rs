@@ -17,6 +17,7 @@ pub type Metrics = BTreeMap<String, MetricValue>;
 
 /// One fuzzy input as evaluated.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct InputValue {
     /// The fuzzy system's input.
     pub input: String,

@@ -17,6 +17,7 @@ pub const REPORT_SCHEMA_VERSION: u32 = 1;
 
 /// Everything a scenario run produced; serialised, it is `report.json`.
 #[derive(Clone, Debug, Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct RunSet {
     /// The report layout's version, [`REPORT_SCHEMA_VERSION`].
     pub schema_version: u32,
@@ -43,6 +44,7 @@ impl RunSet {
 
 /// The tool's name and version.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct ToolInfo {
     /// `perform`.
     pub name: String,
@@ -62,6 +64,7 @@ impl ToolInfo {
 
 /// Which scenario was run.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct ScenarioInfo {
     /// Scenario name.
     pub name: String,
@@ -133,6 +136,7 @@ impl JsonSchema for RunError {
 
 /// One (instance, autonomy) run.
 #[derive(Clone, Debug, Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct RunResult {
     /// Instance index.
     pub instance: u32,
@@ -215,6 +219,7 @@ impl SegmentEnd {
 
 /// What happened in one task of one run.
 #[derive(Clone, Debug, Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct TaskResult {
     /// Task name.
     pub name: String,
@@ -251,6 +256,7 @@ pub struct TaskResult {
 
 /// One objective's result.
 #[derive(Clone, Debug, Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct ObjectiveResult {
     /// Name.
     pub name: String,

@@ -31,6 +31,7 @@ pub const WEIGHT_SUM_TOLERANCE: f64 = 1e-9;
 ///
 /// In JSON: `{"lower": L, "upper": U, "crisp": Y}`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct Score {
     /// Lower end of the interval (the type-reduced `cL` for a fuzzy score).
     pub lower: f64,
@@ -234,6 +235,7 @@ pub struct RollUp {
 
 /// One node's result in a [`RollUp`].
 #[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct RolledNode {
     /// The node's name.
     pub name: String,

@@ -4,6 +4,7 @@ mod alog;
 mod metrics;
 mod mission;
 mod param;
+mod report_schema;
 mod run;
 mod scenario;
 mod score;

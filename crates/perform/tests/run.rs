@@ -271,3 +271,69 @@ fn ranges_are_drawn_per_instance_and_recorded() {
         assert_eq!(first.y, *y);
     }
 }
+
+/// Issue 11 (fair seeds): two autonomies that reach the second task at different times,
+/// after different numbers of log records, still fly it with the same sensor noise. The
+/// position sensor samples at the log rate, so each record's measured-minus-true position
+/// is the noise drawn for that sample.
+#[test]
+fn autonomies_flying_the_same_task_see_the_same_noise() {
+    let text = with(
+        r#"
+[vehicle.config.nav.position]
+noise = { kind = "uniform", half_width = 0.08 }
+rate_hz = 10.0
+[[autonomy]]
+name = "slow"
+planner = "astar"
+speed = 0.4
+[[autonomy]]
+name = "fast"
+planner = "astar"
+speed = 0.8
+[[tasks]]
+name = "first"
+kind = "transit"
+goal = [8.0, 6.0]
+score = { prior = 5.0 }
+[[tasks]]
+name = "second"
+kind = "transit"
+goal = [16.0, 6.0]
+score = { prior = 5.0 }
+"#,
+    );
+    let set = go(&text);
+    let noise = |r: &perform::RunResult| -> Vec<(f64, f64)> {
+        let t0 = r.tasks[1].start_time.unwrap();
+        let log = r.log.as_ref().unwrap();
+        log.records
+            .iter()
+            .filter(|rec| rec.t > t0 + 1e-9)
+            .take(30)
+            .map(|rec| {
+                let m = rec.measured.expect("the position sensor is on");
+                (m.x - rec.x, m.y - rec.y)
+            })
+            .collect()
+    };
+    let (slow, fast) = (&set.runs[0], &set.runs[1]);
+    assert!(slow.error.is_none() && fast.error.is_none());
+    let (t_slow, t_fast) = (
+        slow.tasks[1].start_time.unwrap(),
+        fast.tasks[1].start_time.unwrap(),
+    );
+    assert!(t_slow > t_fast + 5.0, "the first task took {t_slow} s and {t_fast} s");
+    let (a, b) = (noise(slow), noise(fast));
+    assert_eq!(a.len(), 30);
+    // (x + n) - x recovers n up to the rounding of x + n, which depends on x.
+    for (k, (p, q)) in a.iter().zip(&b).enumerate() {
+        assert!(
+            (p.0 - q.0).abs() < 1e-12 && (p.1 - q.1).abs() < 1e-12,
+            "sample {k}: {p:?} and {q:?}"
+        );
+    }
+    // And it is noise: not all zero, spread like a uniform +/- 0.08 m (RMS 0.08 / sqrt 3 = 0.046 m).
+    let rms = (a.iter().map(|(x, y)| x * x + y * y).sum::<f64>() / (2.0 * a.len() as f64)).sqrt();
+    assert!((0.02..0.1).contains(&rms), "rms {rms}");
+}
