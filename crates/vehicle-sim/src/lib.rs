@@ -1,6 +1,7 @@
 //! Simulation of a differential-thrust marine vehicle that drives missions, senses, and logs.
 //!
-//! The principal pieces:
+//! Every public item lives at the crate root (`vehicle_sim::Simulation`); the modules are
+//! private and arranged by topic. The principal pieces:
 //!
 //! - [`Simulation`]: the mission loop. Built from a [`SimConfig`] (time step, periods, seed,
 //!   start), a [`VehicleConfig`] (model, autopilot, battery, sensors; presets
@@ -13,15 +14,17 @@
 //!   [`WaypointGuidance`], [`LineOfSight`] track following, [`StationKeeping`],
 //!   [`FieldGuidance`] over any [`HeadingField`] such as a [`HeadingSpeedMatrix`] (the hybrid
 //!   planner's output), [`GuidanceSequence`], and the [`lawnmower`] survey generator.
-//! - [`VehicleModel`]: the 3-DOF dynamic model ([`DynamicParams`], RK4) or the
-//!   uSimMarine-style kinematic model ([`KinematicParams`]).
+//! - [`VehicleModel`]: the 3-DOF dynamic model ([`DynamicParams`], whose docs give the
+//!   equations, RK4; or derived from a [`PerformanceSpec`]) or the uSimMarine-style kinematic
+//!   model ([`KinematicParams`]), both stepping a [`VehicleState`] (body frame documented
+//!   there) under a [`ThrustCommand`].
 //! - [`Autopilot`]: PID or bang-bang heading control, PID speed control with feedforward and
 //!   thrust [`allocate`]ion.
 //! - Sensing: [`NavSensorParams`], [`LidarParams`], [`UltrasonicParams`], detections into the
 //!   world frame by [`sensor_to_world`] (dissertation eqs. 3.8-3.11) and into a
 //!   [`DetectionLayer`]; the [`ReplanHook`] may swap the guidance when the layer changes.
 //! - [`BatteryParams`], [`Event`]s, injected [`FaultSpec`]s, and the CSV [`TrajectoryLog`]
-//!   whose columns are documented there.
+//!   whose columns ([`LOG_COLUMNS`]) are documented there.
 //!
 //! Frame and units are the [`grid`] crate's: x east, y north, metres, seconds, headings in
 //! radians counter-clockwise from east (logs also carry compass degrees).
@@ -63,6 +66,18 @@
 //! - Exact ray casts against the true parry shapes with an angular broad phase.
 //! - Faults (thruster failure, positioning dropout) at given times; battery warning and
 //!   depletion; collision events.
+//!
+//! # Layout
+//!
+//! A run's data path, one source file per stop: `config.rs` ([`SimConfig`]) and
+//! `presets.rs` ([`VehicleConfig`]) set it up, `world.rs` holds the truth; `sim.rs` runs
+//! the loop, one method per step of a run in progress: faults switch, then *sense*
+//! (`sensors.rs` for navigation and range readings, `layer.rs` and `replan.rs` for
+//! detections and the [`ReplanHook`]), *control* (`guidance.rs`, `field.rs`, `survey.rs`
+//! for the setpoint, `control.rs` for the thrusts), *log* (`log.rs`) and *integrate*
+//! (`model/` for the vehicle, `battery.rs`, `current.rs`). `events.rs` and `error.rs` are
+//! shared by all. The model is split by topic: `thrust.rs`, `state.rs`, `dynamic.rs`,
+//! `performance.rs` and `kinematic.rs`, with [`VehicleModel`] in `model/mod.rs`.
 #![deny(missing_docs)]
 
 mod battery;

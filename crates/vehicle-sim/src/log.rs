@@ -491,7 +491,7 @@ fn all_or_none<const N: usize>(
     get: impl Fn(&str) -> Option<usize>,
     missing: impl Fn(&'static str, Option<&'static str>) -> LogError,
 ) -> Result<Option<[usize; N]>, LogError> {
-    let present = names.map(|n| get(n));
+    let present = names.map(get);
     let Some(first) = present.iter().position(|p| p.is_some()) else {
         return Ok(None);
     };
