@@ -410,7 +410,11 @@ pub fn paths_figure(scenario: &Scenario, set: &RunSet, instance: u32) -> Option<
         }
         for t in &run.tasks {
             if t.planned_path.len() >= 2 {
-                let pts: Vec<Point> = t.planned_path.iter().map(|p| Point::new(p[0], p[1])).collect();
+                let pts: Vec<Point> = t
+                    .planned_path
+                    .iter()
+                    .map(|p| Point::new(p[0], p[1]))
+                    .collect();
                 let style = PathStyle {
                     dashed: true,
                     width: 1.0,

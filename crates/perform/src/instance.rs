@@ -158,11 +158,7 @@ impl Instance {
         Instance::draw(scenario, 0, ParamSampler::nominal())
     }
 
-    fn draw(
-        scenario: &Scenario,
-        seed: u64,
-        mut s: ParamSampler,
-    ) -> Result<Instance, PerformError> {
+    fn draw(scenario: &Scenario, seed: u64, mut s: ParamSampler) -> Result<Instance, PerformError> {
         let v = &scenario.vehicle;
         let start = match &v.start {
             Some(p) => point(&mut s, "vehicle.start", p),

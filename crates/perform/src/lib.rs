@@ -109,13 +109,11 @@ mod track;
 
 pub use error::PerformError;
 pub use event::RunEvent;
+pub use logged::{LogScore, read_track, score_track};
 pub use metrics::{Metric, MetricValue};
 pub use mission::{Mission, MissionNode, Task, TaskKind, TaskSignature, Transition};
 pub use param::{Param, ParamSampler, derive_seed};
-pub use logged::{LogScore, read_track, score_track};
-pub use result::{
-    ObjectiveResult, RunError, RunResult, RunSet, RunStatus, SegmentEnd, TaskResult,
-};
+pub use result::{ObjectiveResult, RunError, RunResult, RunSet, RunStatus, SegmentEnd, TaskResult};
 pub use run::{RunOptions, run, track_from_log};
 pub use scenario::Scenario;
 pub use score::{

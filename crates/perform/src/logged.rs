@@ -24,7 +24,12 @@ pub struct LogScore {
 
 impl LogScore {
     /// Scores `spec` (named `item`) on the metrics of its log window.
-    fn new(item: &str, spec: &ScoredItem, window: &Metrics, scenario: &Scenario) -> Result<Self, PerformError> {
+    fn new(
+        item: &str,
+        spec: &ScoredItem,
+        window: &Metrics,
+        scenario: &Scenario,
+    ) -> Result<Self, PerformError> {
         let (metrics, given) = merge_given(window, spec, None);
         let score = score_item(spec, &metrics, scenario.weight_policy)?;
         Ok(Self {
@@ -41,7 +46,10 @@ impl LogScore {
 /// # Errors
 /// [`PerformError::Io`], [`PerformError::Alog`] or [`PerformError::Csv`] naming the line and
 /// column; [`PerformError::InvalidTrack`].
-pub fn read_track(path: &Path, alog: &crate::alog::AlogTrackOptions) -> Result<Track, PerformError> {
+pub fn read_track(
+    path: &Path,
+    alog: &crate::alog::AlogTrackOptions,
+) -> Result<Track, PerformError> {
     let is_alog = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("alog"));
@@ -93,7 +101,11 @@ pub fn read_track(path: &Path, alog: &crate::alog::AlogTrackOptions) -> Result<T
 /// # Errors
 /// [`PerformError::UnknownName`] listing the tasks and objectives if `item` is neither;
 /// metric and scoring errors as for a simulated run.
-pub fn score_track(scenario: &Scenario, item: &str, track: &Track) -> Result<LogScore, PerformError> {
+pub fn score_track(
+    scenario: &Scenario,
+    item: &str,
+    track: &Track,
+) -> Result<LogScore, PerformError> {
     let instance = Instance::nominal(scenario)?;
     let ctx = RunContext::new(scenario, &instance)?;
     if let Some((i, _)) = scenario.mission.task(item) {

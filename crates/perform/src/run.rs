@@ -18,14 +18,18 @@
 use crate::evaluate::Metrics;
 use crate::fly;
 use crate::instance::{Flight, FlightSettings, Instance};
-use crate::metrics::extract::{Extraction, RunContext, SurveyLines, by_name, reference_path, search_metrics};
+use crate::metrics::extract::{
+    Extraction, RunContext, SurveyLines, by_name, reference_path, search_metrics,
+};
 use crate::result::{
-    ObjectiveResult, REPORT_SCHEMA_VERSION, RunResult, RunSet, RunStatus, ScenarioInfo,
-    SegmentEnd, TaskResult, ToolInfo,
+    ObjectiveResult, REPORT_SCHEMA_VERSION, RunResult, RunSet, RunStatus, ScenarioInfo, SegmentEnd,
+    TaskResult, ToolInfo,
 };
 use crate::scenario::{AutonomySpec, Guidance as AutonomyGuidance, Scenario};
 use crate::scoring::ScoringTree;
-use crate::{Metric, MetricValue, MissionNode, PerformError, RunEvent, Track, TrackSample, derive_seed};
+use crate::{
+    Metric, MetricValue, MissionNode, PerformError, RunEvent, Track, TrackSample, derive_seed,
+};
 use grid::{Point, Real};
 use std::collections::BTreeMap;
 use vehicle_sim::TrajectoryLog;
@@ -62,7 +66,16 @@ pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunSet, PerformE
         }
         for (ai, autonomy) in scenario.autonomies.iter().enumerate() {
             let mut r = empty_run(scenario, index, &instance, Some(autonomy));
-            fly_and_score(scenario, &tree, settings, options.fast, &instance, ai, autonomy, &mut r);
+            fly_and_score(
+                scenario,
+                &tree,
+                settings,
+                options.fast,
+                &instance,
+                ai,
+                autonomy,
+                &mut r,
+            );
             runs.push(r);
         }
     }
@@ -178,7 +191,12 @@ fn empty_run(
 }
 
 /// A scenario without a map or autonomies: every task scored from given values and priors.
-fn score_only(scenario: &Scenario, tree: &ScoringTree, index: u32, instance: &Instance) -> RunResult {
+fn score_only(
+    scenario: &Scenario,
+    tree: &ScoringTree,
+    index: u32,
+    instance: &Instance,
+) -> RunResult {
     let mut r = empty_run(scenario, index, instance, None);
     // Walk the graph's task-complete path so "reached" reflects the mission flow.
     let mut node = scenario
@@ -225,7 +243,11 @@ fn measure_run(
         };
         // The reference for path percent error and cross-track error: the desired lawnmower
         // for a survey (from where the task began), the autonomy's own first plan otherwise.
-        let planned: Vec<Point> = tr.planned_path.iter().map(|p| Point::new(p[0], p[1])).collect();
+        let planned: Vec<Point> = tr
+            .planned_path
+            .iter()
+            .map(|p| Point::new(p[0], p[1]))
+            .collect();
         let reference = reference_path(plan, w.samples()[0].position, Some(&planned));
         if let Flight::Survey(s) = &plan.flight {
             let all = survey.get_or_insert_with(|| (Vec::new(), s.line_tolerance, s.min_coverage));
@@ -239,11 +261,13 @@ fn measure_run(
         tr.metrics.extend(by_name(m));
     }
     unflown_metrics(instance, result);
-    let lines = survey.as_ref().map(|(lines, tolerance, min_coverage)| SurveyLines {
-        lines,
-        tolerance: *tolerance,
-        min_coverage: *min_coverage,
-    });
+    let lines = survey
+        .as_ref()
+        .map(|(lines, tolerance, min_coverage)| SurveyLines {
+            lines,
+            tolerance: *tolerance,
+            min_coverage: *min_coverage,
+        });
     let replans: usize = result.tasks.iter().map(|t| t.replans).sum();
     for o in &mut result.objectives {
         let mut m = Extraction::objective(&ctx, lines).measure(track)?;

@@ -144,7 +144,9 @@ impl std::fmt::Display for Score {
 }
 
 /// How a group treats weights that do not sum to 1.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "kebab-case")]
 pub enum WeightPolicy {
     /// Divide each weight by the group's sum and report a [`RollUpWarning`]. The default.

@@ -73,10 +73,33 @@ impl ScoringTree {
             .tasks
             .iter_mut()
             .zip(&scenario.tasks)
-            .map(|(t, s)| (&t.name, &mut t.metrics, &mut t.given, &mut t.score, &mut t.scoring, &s.item, "task"))
-            .chain(run.objectives.iter_mut().zip(&scenario.objectives).map(|(o, s)| {
-                (&o.name, &mut o.metrics, &mut o.given, &mut o.score, &mut o.scoring, &s.item, "objective")
-            }));
+            .map(|(t, s)| {
+                (
+                    &t.name,
+                    &mut t.metrics,
+                    &mut t.given,
+                    &mut t.score,
+                    &mut t.scoring,
+                    &s.item,
+                    "task",
+                )
+            })
+            .chain(
+                run.objectives
+                    .iter_mut()
+                    .zip(&scenario.objectives)
+                    .map(|(o, s)| {
+                        (
+                            &o.name,
+                            &mut o.metrics,
+                            &mut o.given,
+                            &mut o.score,
+                            &mut o.scoring,
+                            &s.item,
+                            "objective",
+                        )
+                    }),
+            );
         for (name, metrics, given, score, scoring, item, what) in items {
             let (m, g) = merge_given(metrics, item, given_for(name));
             *metrics = m;
@@ -105,7 +128,8 @@ impl ScoringTree {
         match roll_up_entries(&self.mission, &entries, self.policy) {
             Ok(r) => {
                 run.mission = Some(r.root.score);
-                run.warnings.extend(r.warnings.iter().map(|w| w.to_string()));
+                run.warnings
+                    .extend(r.warnings.iter().map(|w| w.to_string()));
                 run.score_tree = Some(r.root);
             }
             Err(e) => run.fail(PerformError::Scoring {
@@ -173,9 +197,7 @@ fn fill(nodes: &[Node], run: &RunResult) -> Vec<Entry> {
                 })
             }
             Node::Task { index, weight } => item(*weight, &run.tasks[*index].scoring),
-            Node::Objective { index, weight } => {
-                item(*weight, &run.objectives[*index].scoring)
-            }
+            Node::Objective { index, weight } => item(*weight, &run.objectives[*index].scoring),
         })
         .collect()
 }

@@ -1,6 +1,6 @@
 //! Metric extraction against hand-worked values and brute-force references.
 
-use grid::{Obstacle, Point};
+use grid::{Obstacle, ObstacleSet, Point, point_polyline_distance};
 use perform::metrics::*;
 use perform::{Track, TrackSample};
 
@@ -76,7 +76,7 @@ fn cpa_against_each_shape_kind_by_hand() {
         ),
     ];
     for (obstacle, expected) in cases {
-        let shapes = ObstacleShapes::new(std::slice::from_ref(&obstacle)).unwrap();
+        let shapes = ObstacleSet::new(vec![obstacle.clone()]).unwrap();
         let cpa = closest_point_of_approach(&track, &shapes).unwrap();
         assert!(
             (cpa.distance - expected).abs() < 1e-9,
@@ -94,7 +94,7 @@ fn cpa_against_each_shape_kind_by_hand() {
         center: [7.0, 3.0],
         radius: 1.0,
     };
-    let cpa = closest_point_of_approach(&track, &ObstacleShapes::new(&[circle]).unwrap()).unwrap();
+    let cpa = closest_point_of_approach(&track, &ObstacleSet::new(vec![circle]).unwrap()).unwrap();
     assert!((cpa.time - 7.0).abs() < 1e-6, "{cpa:?}");
 }
 
@@ -115,14 +115,15 @@ fn cpa_is_the_minimum_over_obstacles_and_zero_on_entry() {
             max: [8.0, 1.0],
         },
     ];
-    let cpa = closest_point_of_approach(&track, &ObstacleShapes::new(&obstacles).unwrap()).unwrap();
+    let cpa =
+        closest_point_of_approach(&track, &ObstacleSet::new(obstacles.to_vec()).unwrap()).unwrap();
     assert_eq!(cpa.distance, 0.0);
     assert_eq!(cpa.obstacle, 1);
     assert!((cpa.time - 6.0).abs() < 1e-9, "entry time {cpa:?}");
-    assert!(closest_point_of_approach(&track, &ObstacleShapes::new(&[]).unwrap()).is_none());
+    assert!(closest_point_of_approach(&track, &ObstacleSet::new(Vec::new()).unwrap()).is_none());
     let single = Track::new(vec![TrackSample::at(0.0, 0.0, 0.0)]).unwrap();
-    let c =
-        closest_point_of_approach(&single, &ObstacleShapes::new(&obstacles[..1]).unwrap()).unwrap();
+    let c = closest_point_of_approach(&single, &ObstacleSet::new(obstacles[..1].to_vec()).unwrap())
+        .unwrap();
     assert!((c.distance - (29.0_f64.sqrt() - 1.0)).abs() < 1e-9);
 }
 
@@ -132,7 +133,7 @@ fn invalid_obstacles_are_errors_not_panics() {
         center: [0.0, 0.0],
         radius: -1.0,
     };
-    let e = ObstacleShapes::new(&[bad]).unwrap_err();
+    let e = ObstacleSet::new(vec![bad]).unwrap_err();
     assert!(e.to_string().contains("obstacle 0"), "{e}");
 }
 
@@ -324,7 +325,7 @@ mod properties {
         fn cpa_agrees_with_dense_sampling(track in arb_track(), obstacle in arb_obstacle()) {
             let points = pts(&track);
             let t = Track::from_points(&points).unwrap();
-            let exact = closest_point_of_approach(&t, &ObstacleShapes::new(std::slice::from_ref(&obstacle)).unwrap())
+            let exact = closest_point_of_approach(&t, &ObstacleSet::new(vec![obstacle.clone()]).unwrap())
                 .unwrap().distance;
             let (brute, step) = brute_cpa(&points, &obstacle);
             prop_assert!(exact <= brute + 1e-7, "exact {exact} > brute {brute}");

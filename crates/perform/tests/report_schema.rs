@@ -55,7 +55,14 @@ fn every_fixture_report_validates() {
 fn validator_rejects_a_broken_report() {
     let schema = schema();
     let scenario = Scenario::load(fixture("case-study-1.toml")).unwrap();
-    let set = run(&scenario, &RunOptions { seed: None, fast: true }).unwrap();
+    let set = run(
+        &scenario,
+        &RunOptions {
+            seed: None,
+            fast: true,
+        },
+    )
+    .unwrap();
     let good = serde_json::to_value(&set).unwrap();
     assert!(validate(&schema, &schema, &good, "$").is_empty());
     let broken = |edit: &dyn Fn(&mut Value)| {
@@ -156,7 +163,11 @@ fn validate(root: &Value, schema: &Value, v: &Value, at: &str) -> Vec<String> {
             "minItems" | "maxItems" => {
                 if let Some(a) = v.as_array() {
                     let n = spec.as_u64().unwrap() as usize;
-                    let ok = if key == "minItems" { a.len() >= n } else { a.len() <= n };
+                    let ok = if key == "minItems" {
+                        a.len() >= n
+                    } else {
+                        a.len() <= n
+                    };
                     if !ok {
                         errors.push(format!("{at}: {} items breaks {key} {n}", a.len()));
                     }
@@ -182,7 +193,11 @@ fn validate(root: &Value, schema: &Value, v: &Value, at: &str) -> Vec<String> {
                     .iter()
                     .filter(|s| validate(root, s, v, at).is_empty())
                     .count();
-                let ok = if key == "anyOf" { passing >= 1 } else { passing == 1 };
+                let ok = if key == "anyOf" {
+                    passing >= 1
+                } else {
+                    passing == 1
+                };
                 if !ok {
                     errors.push(format!("{at}: {v} matches {passing} of the {key} schemas"));
                 }

@@ -65,7 +65,7 @@ fn an_unknown_obstacle_is_detected_and_avoided_by_replanning() {
             grid::Point::new(w[0][0], w[0][1]),
             grid::Point::new(w[1][0], w[1][1]),
         );
-        perform::metrics::point_segment_distance(grid::Point::new(10.0, 6.0), a, b) < 1.0
+        grid::point_segment_distance(grid::Point::new(10.0, 6.0), a, b) < 1.0
     });
     assert!(through, "{:?}", t.planned_path);
     let cpa = num(&t.metrics, "cpa");
@@ -105,7 +105,10 @@ fn the_same_seed_gives_bit_identical_logs() {
     .unwrap();
     assert_eq!(c.seed, 99);
     // RRT's tree, and so its path, depends on the seed.
-    assert_ne!(a.runs[0].tasks[0].planned_path, c.runs[0].tasks[0].planned_path);
+    assert_ne!(
+        a.runs[0].tasks[0].planned_path,
+        c.runs[0].tasks[0].planned_path
+    );
 }
 
 #[test]
@@ -323,7 +326,10 @@ score = { prior = 5.0 }
         slow.tasks[1].start_time.unwrap(),
         fast.tasks[1].start_time.unwrap(),
     );
-    assert!(t_slow > t_fast + 5.0, "the first task took {t_slow} s and {t_fast} s");
+    assert!(
+        t_slow > t_fast + 5.0,
+        "the first task took {t_slow} s and {t_fast} s"
+    );
     let (a, b) = (noise(slow), noise(fast));
     assert_eq!(a.len(), 30);
     // (x + n) - x recovers n up to the rounding of x + n, which depends on x.

@@ -28,4 +28,3 @@ pub(crate) fn has_trigger(scenario: &Scenario, i: usize, on: RunEvent) -> bool {
         .iter()
         .any(|t| &t.from == from && t.on == on.name())
 }
-

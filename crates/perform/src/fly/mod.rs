@@ -30,14 +30,13 @@ mod route;
 mod segment;
 mod setup;
 
-
 use crate::instance::{FlightSettings, Instance};
-pub(crate) use flow::next_for;
-use setup::Flyer;
 use crate::result::{RunResult, SegmentEnd};
 use crate::scenario::{AutonomySpec, Scenario};
 use crate::{MetricValue, MissionNode, PerformError};
+pub(crate) use flow::next_for;
 use segment::Carry;
+use setup::Flyer;
 use vehicle_sim::{StartState, TrajectoryLog};
 
 /// A task may be visited this many times (times the number of tasks) before the walker

@@ -213,8 +213,11 @@ impl ReplanHook<OccupancyGrid> for Replanner<'_, '_> {
                 match self.guidance() {
                     Ok(g) => Some(g),
                     Err(e) => {
-                        self.warnings
-                            .push(format!("t = {:.1} s: {}", rc.t, crate::error::chain(&e)));
+                        self.warnings.push(format!(
+                            "t = {:.1} s: {}",
+                            rc.t,
+                            crate::error::chain(&e)
+                        ));
                         None
                     }
                 }

@@ -38,7 +38,14 @@ impl Flyer<'_> {
         for &goal in via {
             let leg = match self.leg_planner()? {
                 None => vec![at, goal],
-                Some(p) => plan_leg(p.as_ref(), &self.grids.plan, &self.grids.footprint, at, goal, tolerance)?,
+                Some(p) => plan_leg(
+                    p.as_ref(),
+                    &self.grids.plan,
+                    &self.grids.footprint,
+                    at,
+                    goal,
+                    tolerance,
+                )?,
             };
             path.extend(leg.into_iter().skip(1));
             at = *path.last().expect("cannot fail: the path has its start");

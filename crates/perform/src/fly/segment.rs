@@ -97,12 +97,13 @@ impl Flyer<'_> {
                 source,
             }
         })?;
-        let free = OccupancyGrid::new(*self.grids.plan.geometry(), CellState::Free).map_err(
-            |source| PerformError::Grid {
-                context: "the detection layer".into(),
-                source,
-            },
-        )?;
+        let free =
+            OccupancyGrid::new(*self.grids.plan.geometry(), CellState::Free).map_err(|source| {
+                PerformError::Grid {
+                    context: "the detection layer".into(),
+                    source,
+                }
+            })?;
         let mut layer = std::mem::replace(&mut self.layer, free);
         let mut hook = Replanner::new(self, route);
         let out = hook
@@ -208,7 +209,9 @@ fn cut(
 ) -> (SegmentEnd, Vec<LogRecord>, Vec<Event>) {
     let first = log.events.iter().find_map(|e| {
         let end = run_event_of(&e.kind)?;
-        let event = end.run_event().expect("cannot fail: these raise run events");
+        let event = end
+            .run_event()
+            .expect("cannot fail: these raise run events");
         has_trigger(scenario, i, event).then_some((e.t, end))
     });
     match first {
@@ -232,7 +235,11 @@ fn cut(
 
 /// Appends a segment's records and events, shifted to mission time (its first record
 /// repeats the previous segment's last), and carries its end state on.
-fn append(carry: &mut Carry, records: Vec<LogRecord>, events: Vec<Event>) -> Result<(), PerformError> {
+fn append(
+    carry: &mut Carry,
+    records: Vec<LogRecord>,
+    events: Vec<Event>,
+) -> Result<(), PerformError> {
     let Some(last) = records.last().copied() else {
         return Err(PerformError::InvalidValue {
             name: "simulation".into(),

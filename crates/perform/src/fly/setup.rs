@@ -1,10 +1,10 @@
 //! What an autonomy flies with: the planning grids, the simulated world, the guidance and
 //! simulation settings, and its planner.
 
+use crate::PerformError;
 use crate::derive_seed;
 use crate::instance::{FlightSettings, Instance};
 use crate::scenario::{AutonomySpec, Guidance as AutonomyGuidance, Scenario};
-use crate::PerformError;
 use grid::{Obstacle, OccupancyGrid, Real};
 use planners::registry::{self, BoxedPlanner};
 use vehicle_sim::{LosParams, SimConfig, StartState, World};
@@ -191,7 +191,9 @@ pub(crate) fn planning_grids(
     })?;
     if !known.is_empty() {
         plan.rasterise(known, inflation).map_err(raster)?;
-        footprint.rasterise(known, footprint_radius).map_err(raster)?;
+        footprint
+            .rasterise(known, footprint_radius)
+            .map_err(raster)?;
     }
     Ok(PlanningGrids {
         plan,

@@ -7,14 +7,14 @@
 
 use super::catalogue::{Metric, MetricValue};
 use super::{
-    Detection, ObstacleShapes, average_speed, battery_remaining, closest_point_of_approach,
-    cross_track, detection_metrics, docking_time, mean_speed, path_percent_error,
-    polyline_length, station_keeping, survey_completion, total_distance_with_uncertainty,
+    Detection, average_speed, battery_remaining, closest_point_of_approach, cross_track,
+    detection_metrics, docking_time, mean_speed, path_percent_error, station_keeping,
+    survey_completion, total_distance_with_uncertainty,
 };
 use crate::instance::{Flight, Instance, SearchPlan, TaskPlan};
 use crate::scenario::Scenario;
 use crate::{PerformError, Track};
-use grid::{Point, Real};
+use grid::{ObstacleSet, Point, Real, polyline_length};
 use std::collections::BTreeMap;
 
 /// Measured values by metric, in catalogue order.
@@ -25,7 +25,7 @@ pub type MeasuredMetrics = BTreeMap<Metric, MetricValue>;
 pub struct RunContext {
     /// The true obstacles (map, known and unknown), for the closest point of approach;
     /// `None` when there are none.
-    pub obstacles: Option<ObstacleShapes>,
+    pub obstacles: Option<ObstacleSet>,
     /// Position uncertainty per sample, m (eq 7.2).
     pub position_uncertainty: Real,
 }
@@ -36,7 +36,12 @@ impl RunContext {
     /// # Errors
     /// [`PerformError::Grid`] for an obstacle parry rejects.
     pub fn new(scenario: &Scenario, instance: &Instance) -> Result<RunContext, PerformError> {
-        let shapes = ObstacleShapes::new(&instance.true_obstacles(scenario))?;
+        let shapes = ObstacleSet::new(instance.true_obstacles(scenario)).map_err(|source| {
+            PerformError::Grid {
+                context: "the true obstacles".into(),
+                source,
+            }
+        })?;
         Ok(RunContext {
             obstacles: (!shapes.is_empty()).then_some(shapes),
             position_uncertainty: scenario.vehicle.position_uncertainty,

@@ -42,9 +42,9 @@ pub mod extract;
 pub use catalogue::{Metric, MetricValue};
 
 use crate::{PerformError, Track};
-use grid::parry::query::{self, ClosestPoints, Ray};
-use grid::parry::shape::{Segment, SharedShape};
-use grid::{Obstacle, Point, Real, na};
+use grid::{
+    ObstacleSet, Point, Real, na, point_polyline_distance, point_segment_distance, polyline_length,
+};
 
 /// Total distance travelled, eq 7.1, metres.
 ///
@@ -110,98 +110,21 @@ pub struct Cpa {
     pub obstacle: usize,
 }
 
-/// Obstacles converted once to parry shapes, for repeated CPA queries.
-#[derive(Clone)]
-pub struct ObstacleShapes {
-    shapes: Vec<(na::Isometry2<Real>, SharedShape)>,
-}
-
-impl std::fmt::Debug for ObstacleShapes {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("ObstacleShapes")
-            .field("count", &self.shapes.len())
-            .finish()
-    }
-}
-
-impl ObstacleShapes {
-    /// Converts `obstacles` to parry shapes.
-    ///
-    /// # Errors
-    /// [`PerformError::InvalidValue`] naming the obstacle if its shape is invalid.
-    pub fn new(obstacles: &[Obstacle]) -> Result<ObstacleShapes, PerformError> {
-        let shapes = obstacles
-            .iter()
-            .enumerate()
-            .map(|(i, o)| {
-                o.to_parry().map_err(|e| PerformError::InvalidValue {
-                    name: format!("obstacle {i}"),
-                    value: o.kind().into(),
-                    reason: e.to_string(),
-                })
-            })
-            .collect::<Result<_, _>>()?;
-        Ok(ObstacleShapes { shapes })
-    }
-
-    /// Number of obstacles.
-    pub fn len(&self) -> usize {
-        self.shapes.len()
-    }
-
-    /// Whether there are none.
-    pub fn is_empty(&self) -> bool {
-        self.shapes.is_empty()
-    }
-
-    /// Exact distance from the segment `a`-`b` to obstacle `i`, and the parameter in
-    /// `[0, 1]` along the segment where it is attained.
-    fn segment_distance(&self, i: usize, a: Point, b: Point) -> (Real, Real) {
-        let (iso, shape) = &self.shapes[i];
-        let id = na::Isometry2::identity();
-        let ab = b - a;
-        let len2 = ab.norm_squared();
-        if len2 == 0.0 {
-            return (shape.distance_to_point(iso, &a, true), 0.0);
-        }
-        let seg = Segment::new(a, b);
-        // The distance query is exact for parry's shapes; the dispatcher supports every kind
-        // grid builds (cuboid, ball, convex polygon, compound of triangles).
-        let d = query::distance(&id, &seg, iso, shape.as_ref()).unwrap_or_else(|_| {
-            // Unreachable for grid's shapes; fall back to the endpoints rather than panic.
-            shape
-                .distance_to_point(iso, &a, true)
-                .min(shape.distance_to_point(iso, &b, true))
-        });
-        if d <= 0.0 {
-            // Entered: the time of first contact along the segment.
-            let toi = shape
-                .cast_ray(iso, &Ray::new(a, ab), 1.0, true)
-                .unwrap_or(0.0);
-            return (0.0, toi.clamp(0.0, 1.0));
-        }
-        let s = match query::closest_points(&id, &seg, iso, shape.as_ref(), d * 2.0 + 1.0) {
-            Ok(ClosestPoints::WithinMargin(p1, _)) => ((p1 - a).dot(&ab) / len2).clamp(0.0, 1.0),
-            _ => 0.0,
-        };
-        (d, s)
-    }
-}
-
 /// The closest point of approach of `track` to any of `obstacles`, exactly against their
 /// parry shapes; `None` if there are no obstacles.
 ///
 /// ```
-/// use perform::{Track, metrics::{ObstacleShapes, closest_point_of_approach}};
-/// use grid::{Obstacle, Point};
+/// use perform::{Track, metrics::closest_point_of_approach};
+/// use grid::{Obstacle, ObstacleSet, Point};
 /// let box_ = Obstacle::Rectangle { min: [4.0, 1.0], max: [6.0, 3.0] };
 /// // Passing below the box: the closest approach is mid-segment, not at a sample.
 /// let t = Track::from_points(&[Point::new(0.0, 0.0), Point::new(10.0, 0.0)])?;
-/// let cpa = closest_point_of_approach(&t, &ObstacleShapes::new(&[box_])?).unwrap();
+/// let set = ObstacleSet::new(vec![box_]).unwrap();
+/// let cpa = closest_point_of_approach(&t, &set).unwrap();
 /// assert!((cpa.distance - 1.0).abs() < 1e-9);
 /// # Ok::<(), perform::PerformError>(())
 /// ```
-pub fn closest_point_of_approach(track: &Track, obstacles: &ObstacleShapes) -> Option<Cpa> {
+pub fn closest_point_of_approach(track: &Track, obstacles: &ObstacleSet) -> Option<Cpa> {
     let samples = track.samples();
     let mut best: Option<Cpa> = None;
     for i in 0..obstacles.len() {
@@ -243,14 +166,6 @@ pub fn mean_speed(track: &Track) -> Option<Real> {
     (n > 0).then(|| sum / n as Real)
 }
 
-/// Length of a polyline, metres.
-pub fn polyline_length(points: &[Point]) -> Real {
-    points
-        .windows(2)
-        .map(|w| (w[1] - w[0]).norm())
-        .fold(0.0, |total, l| total + l)
-}
-
 /// Path percent error, `100 |L_flown - L_planned| / L_planned` (see the module docs).
 ///
 /// # Errors
@@ -288,29 +203,6 @@ pub struct CrossTrack {
     pub rms: Real,
     /// Number of samples.
     pub samples: usize,
-}
-
-/// Distance from `p` to the segment `a`-`b`.
-pub fn point_segment_distance(p: Point, a: Point, b: Point) -> Real {
-    let ab = b - a;
-    let len2 = ab.norm_squared();
-    if len2 == 0.0 {
-        return (p - a).norm();
-    }
-    let s = ((p - a).dot(&ab) / len2).clamp(0.0, 1.0);
-    (p - (a + ab * s)).norm()
-}
-
-/// Distance from `p` to the nearest point of the polyline `route`.
-pub fn point_polyline_distance(p: Point, route: &[Point]) -> Real {
-    match route {
-        [] => Real::INFINITY,
-        [only] => (p - only).norm(),
-        _ => route
-            .windows(2)
-            .map(|w| point_segment_distance(p, w[0], w[1]))
-            .fold(Real::INFINITY, Real::min),
-    }
 }
 
 /// Cross-track error of `track` against `route` (see the module docs).
