@@ -164,18 +164,15 @@ pub enum PerformError {
         /// What is wrong.
         reason: String,
     },
-    /// A scenario file with a syntax error, a wrong type, an unknown key, or a value that
-    /// fails validation. `line` and `column` are 1-based; 0 when the location is unknown.
-    #[error("{}: {message}", location(.path, *.line, *.column))]
+    /// A scenario file with a syntax error, a wrong type, an unknown key, or values that fail
+    /// validation: every problem found, in file order (never empty). Each prints on its own
+    /// line as `path:line:column: message`; fix them in the file.
+    #[error("{}", problem_lines(.path, .problems))]
     Scenario {
         /// The scenario file.
         path: PathBuf,
-        /// 1-based line (0 if unknown).
-        line: usize,
-        /// 1-based column (0 if unknown).
-        column: usize,
-        /// What is wrong, and what was expected.
-        message: String,
+        /// What is wrong, where.
+        problems: Vec<ScenarioProblem>,
     },
     /// A fuzzy system could not be loaded or evaluated.
     #[error("fuzzy system {system:?}: {reason}")]
@@ -194,6 +191,25 @@ pub enum PerformError {
         #[source]
         source: std::io::Error,
     },
+}
+
+/// One problem in a scenario file: where, and what is wrong and what was expected.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ScenarioProblem {
+    /// 1-based line (0 if unknown).
+    pub line: usize,
+    /// 1-based column, in characters (0 if unknown).
+    pub column: usize,
+    /// What is wrong, and what was expected.
+    pub message: String,
+}
+
+fn problem_lines(path: &std::path::Path, problems: &[ScenarioProblem]) -> String {
+    let lines: Vec<String> = problems
+        .iter()
+        .map(|p| format!("{}: {}", location(path, p.line, p.column), p.message))
+        .collect();
+    lines.join("\n")
 }
 
 fn known_list(known: &[String]) -> String {

@@ -102,7 +102,7 @@ mod score;
 mod sha256;
 mod track;
 
-pub use error::PerformError;
+pub use error::{PerformError, ScenarioProblem};
 pub use event::RunEvent;
 pub use metrics::{Metric, MetricValue};
 pub use mission::{Mission, MissionNode, Task, TaskKind, TaskSignature, Transition};

@@ -39,7 +39,7 @@
 //! ```
 //!
 //! Metric values are numbers, booleans or linguistic terms (strings); their units are those
-//! of [`crate::scenario::METRICS`].
+//! of [`crate::metrics::Metric`].
 //!
 //! # CSV files
 //!

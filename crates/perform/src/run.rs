@@ -60,7 +60,7 @@ use crate::scenario::{
     TaskSpec,
 };
 use crate::{
-    MissionNode, Param, ParamSampler, PerformError, RolledNode, Score, Track, TrackSample,
+    MissionNode, Param, ParamSampler, PerformError, RolledNode, RunEvent, Score, Track, TrackSample,
 };
 use grid::{CellState, Obstacle, OccupancyGrid, Point, Real, Vector};
 use planners::{Planner, Problem};
@@ -124,14 +124,14 @@ pub enum SegmentEnd {
 }
 
 impl SegmentEnd {
-    /// The run event name transitions use, if any.
-    pub fn run_event(&self) -> Option<&'static str> {
+    /// The run event transitions react to, if any.
+    pub fn run_event(&self) -> Option<RunEvent> {
         match self {
-            SegmentEnd::TaskComplete | SegmentEnd::NotFlown => Some("task-complete"),
-            SegmentEnd::Timeout => Some("timeout"),
-            SegmentEnd::BatteryWarning => Some("battery-warning"),
-            SegmentEnd::Fault => Some("fault"),
-            SegmentEnd::ObstacleDetected => Some("obstacle-detected"),
+            SegmentEnd::TaskComplete | SegmentEnd::NotFlown => Some(RunEvent::TaskComplete),
+            SegmentEnd::Timeout => Some(RunEvent::Timeout),
+            SegmentEnd::BatteryWarning => Some(RunEvent::BatteryWarning),
+            SegmentEnd::Fault => Some(RunEvent::Fault),
+            SegmentEnd::ObstacleDetected => Some(RunEvent::ObstacleDetected),
             SegmentEnd::BatteryDepleted | SegmentEnd::Collision => None,
         }
     }
@@ -400,21 +400,21 @@ fn instance_from(
                 survey,
                 planned: sv.planned,
                 tolerance: g.goal_tolerance,
-                line_tolerance: sv.tolerance(),
-                min_coverage: sv.min_coverage(),
+                line_tolerance: sv.tolerance,
+                min_coverage: sv.min_coverage,
             }
         } else if let Some(st) = &g.station {
             let station = point(&mut s, &format!("tasks.{name}.station"), st);
             Flight::Station {
                 station,
-                zone_radius: g.zone_radius.unwrap_or(5.0 * g.goal_tolerance),
-                hold: g.hold.unwrap_or(60.0),
+                zone_radius: g.zone_radius,
+                hold: g.hold,
                 tolerance: g.goal_tolerance,
             }
         } else if let Some(dock) = &g.dock {
             Flight::Route {
                 via: vec![point(&mut s, &format!("tasks.{name}.dock"), dock)],
-                tolerance: g.capture_radius.unwrap_or(g.goal_tolerance).max(1e-3),
+                tolerance: g.capture_radius.max(1e-3),
             }
         } else {
             Flight::None
@@ -624,7 +624,7 @@ fn score_only(scenario: &Scenario, instance: u32, seed: u64, inst: &Instance) ->
         }
         r.tasks[i].reached = true;
         r.tasks[i].end = Some(SegmentEnd::NotFlown);
-        let next = next_for(scenario, i, "task-complete");
+        let next = next_for(scenario, i, RunEvent::TaskComplete);
         r.tasks[i].next_event = next.as_ref().map(|(e, _)| e.clone());
         node = next.map_or(MissionNode::End, |(_, n)| n);
         guard += 1;
@@ -635,7 +635,7 @@ fn score_only(scenario: &Scenario, instance: u32, seed: u64, inst: &Instance) ->
 }
 
 /// The mission event and next node for run event `on` leaving task `i`.
-fn next_for(scenario: &Scenario, i: usize, on: &str) -> Option<(String, MissionNode)> {
+fn next_for(scenario: &Scenario, i: usize, on: RunEvent) -> Option<(String, MissionNode)> {
     let from = &scenario.mission.tasks()[i].name;
     let trig = scenario
         .triggers
@@ -647,7 +647,7 @@ fn next_for(scenario: &Scenario, i: usize, on: &str) -> Option<(String, MissionN
         .map(|n| (trig.event.clone(), n))
 }
 
-fn has_trigger(scenario: &Scenario, i: usize, on: &str) -> bool {
+fn has_trigger(scenario: &Scenario, i: usize, on: RunEvent) -> bool {
     let from = &scenario.mission.tasks()[i].name;
     scenario
         .triggers
@@ -930,10 +930,9 @@ fn setup<'a>(
         }
         AutonomyGuidance::Scripted { .. } => (false, toml::Table::new()),
     };
-    let length = scenario.vehicle.config.length;
-    let speed = autonomy.speed.or(scenario.vehicle.speed).unwrap_or(0.5);
+    let speed = autonomy.speed;
     let los = LosParams {
-        lookahead: scenario.vehicle.lookahead.unwrap_or(2.0 * length),
+        lookahead: scenario.vehicle.lookahead,
         acceptance_radius: 0.5,
         speed,
         integral_gain: 0.0,
@@ -1707,11 +1706,7 @@ fn task_metrics(
         let dock = match (&inst.flights[i], g.dock) {
             (Flight::Route { via, tolerance }, Some(_)) => {
                 let d = via[0];
-                Some((
-                    d,
-                    g.approach_radius.unwrap_or(10.0 * tolerance.max(0.1)),
-                    *tolerance,
-                ))
+                Some((d, g.approach_radius, *tolerance))
             }
             _ => None,
         };
@@ -1719,7 +1714,7 @@ fn task_metrics(
             (
                 g.detections.as_slice(),
                 Point::new(o[0].nominal(), o[1].nominal()),
-                g.match_radius.unwrap_or(5.0),
+                g.match_radius,
             )
         });
         let m = window_metrics(
@@ -1768,9 +1763,7 @@ fn unflown_metrics(scenario: &Scenario, result: &mut RunResult) {
         let g = &spec.geometry;
         if let Some(o) = &g.object {
             let truth = Point::new(o[0].nominal(), o[1].nominal());
-            if let Some(r) =
-                metrics::detection_metrics(&g.detections, truth, g.match_radius.unwrap_or(5.0), 0.0)
-            {
+            if let Some(r) = metrics::detection_metrics(&g.detections, truth, g.match_radius, 0.0) {
                 let num = |v: Real| MetricValue::Number(v);
                 tr.metrics
                     .insert("detection_rank".into(), num(r.rank as Real));
@@ -1921,13 +1914,7 @@ pub fn score_track(
         let (lines, station, goal, dock) = match &inst.flights[i] {
             Flight::Route { via, tolerance } => {
                 planned.extend(via.iter().copied());
-                let dock = g.dock.map(|_| {
-                    (
-                        via[0],
-                        g.approach_radius.unwrap_or(10.0 * tolerance.max(0.1)),
-                        *tolerance,
-                    )
-                });
+                let dock = g.dock.map(|_| (via[0], g.approach_radius, *tolerance));
                 (None, None, via.last().copied(), dock)
             }
             Flight::Survey {
@@ -1959,7 +1946,7 @@ pub fn score_track(
             (
                 g.detections.as_slice(),
                 Point::new(o[0].nominal(), o[1].nominal()),
-                g.match_radius.unwrap_or(5.0),
+                g.match_radius,
             )
         });
         let m = window_metrics(

@@ -1,27 +1,33 @@
 //! Scenario files: the schema, and located, specific errors for malformed ones.
 
 use perform::scenario::{FisSource, Guidance, ScoreSpec};
-use perform::{MetricValue, MissionNode, Param, PerformError, Scenario, Score, TaskKind};
+use perform::{
+    MetricValue, MissionNode, Param, PerformError, RunEvent, Scenario, ScenarioProblem, Score,
+    TaskKind,
+};
 use std::path::Path;
 
 fn parse(text: &str) -> Result<Scenario, PerformError> {
     Scenario::from_toml_str(text, Path::new("dir/scenario.toml"))
 }
 
-/// `(line, column, message)` of a scenario error.
-fn located(text: &str) -> (usize, usize, String) {
+/// The problems of a scenario that fails to build.
+fn problems(text: &str) -> Vec<ScenarioProblem> {
     match parse(text) {
-        Err(PerformError::Scenario {
-            line,
-            column,
-            message,
-            path,
-        }) => {
+        Err(PerformError::Scenario { path, problems }) => {
             assert_eq!(path, Path::new("dir/scenario.toml"));
-            (line, column, message)
+            problems
         }
         Err(other) => panic!("expected a scenario error, got {other:?}"),
         Ok(_) => panic!("expected an error"),
+    }
+}
+
+/// `(line, column, message)` of a scenario error with exactly one problem.
+fn located(text: &str) -> (usize, usize, String) {
+    match problems(text).as_slice() {
+        [p] => (p.line, p.column, p.message.clone()),
+        many => panic!("expected one problem, got {many:#?}"),
     }
 }
 
@@ -210,13 +216,18 @@ event = "arrive-recovery-point"
 to = "end"
 "#;
     let s = parse(text).unwrap();
-    let on: Vec<(&str, &str)> = s
+    let on: Vec<(&str, RunEvent)> = s
         .triggers
         .iter()
-        .map(|t| (t.event.as_str(), t.on.as_str()))
+        .map(|t| (t.event.as_str(), t.on))
         .collect();
-    assert_eq!(on[1], ("finish-survey", "task-complete"));
-    assert_eq!(on[2], ("detect-battery-charge-warning", "battery-warning"));
+    // Out of the start, the mission's launch fires the transition.
+    assert_eq!(on[0], ("launch", RunEvent::Launch));
+    assert_eq!(on[1], ("finish-survey", RunEvent::TaskComplete));
+    assert_eq!(
+        on[2],
+        ("detect-battery-charge-warning", RunEvent::BatteryWarning)
+    );
     let dup = text.replace("on = \"battery-warning\"", "");
     let (line, _, msg) = located(&dup);
     assert_eq!(line, 17, "{msg}");
@@ -330,7 +341,10 @@ score = {{ fis = "{}", inputs = {{ distance = "total_distance", cpa = "cpa" }} }
     }
     assert_eq!(s.referenced_files, vec![fis.clone()]);
     let err = |t: &str| match Scenario::from_toml_str(t, path) {
-        Err(PerformError::Scenario { line, message, .. }) => (line, message),
+        Err(PerformError::Scenario { problems, .. }) => match problems.as_slice() {
+            [p] => (p.line, p.message.clone()),
+            many => panic!("expected one problem, got {many:#?}"),
+        },
         Err(other) => panic!("{other}"),
         Ok(_) => panic!("expected an error"),
     };
@@ -437,6 +451,13 @@ kind = "transit"
     let (line, _, msg) = located(&survey);
     assert_eq!(line, 13, "{msg}");
     assert!(msg.contains("survey spacing must be > 0 m"), "{msg}");
+    // The variations below start from a valid scenario (the transit has its goal, on a
+    // line after every line they change), so each reports exactly its own problem.
+    let text = text.replace(
+        "kind = \"transit\"",
+        "kind = \"transit\"\ngoal = [8.0, 8.0]",
+    );
+    assert!(parse(&text).is_ok());
     let map_err = text.replace("size = [10.0, 10.0]", "size = [10.0, 10.0]\nbuffer = -1.0");
     let (line, _, msg) = located(&map_err);
     assert_eq!(line, 3, "{msg}");
