@@ -390,6 +390,30 @@ fn malformed_scenarios_exit_2_with_file_line_and_column() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// Issue 11: every problem of a malformed scenario is printed, each with its location.
+#[test]
+fn every_scenario_problem_is_printed_with_its_location() {
+    let dir = out_dir("problems");
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("bad.toml");
+    // Line 2: `instances = ` is 12 characters; line 6: `weight = ` is 9.
+    let text = "name = \"bad\"\ninstances = 0\n[[tasks]]\nname = \"go\"\nkind = \"deploy\"\nweight = -1.0\nscore = { prior = 5.0 }\n";
+    std::fs::write(&path, text).unwrap();
+    let o = perform(&[
+        "run",
+        path.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    let first = err.find("bad.toml:2:13: instances must be at least 1");
+    let second = err.find("bad.toml:6:10: weight must be a finite number >= 0, got -1");
+    assert!(first.is_some() && second.is_some(), "{err}");
+    assert!(first < second, "file order: {err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 #[test]
 fn a_run_that_cannot_plan_exits_1_and_still_writes_the_report() {
     let dir = out_dir("noplan");

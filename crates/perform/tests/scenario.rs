@@ -502,3 +502,218 @@ kind = "transit"
     assert_eq!(line, 7, "{msg}");
     assert!(msg.contains("fraction in [0, 1]"), "{msg}");
 }
+
+/// Issue 11: the build reports every problem of the file, each at its own line and column,
+/// not only the first.
+#[test]
+fn independent_mistakes_are_all_reported_in_file_order() {
+    let text = r#"name = "three"
+[[tasks]]
+name = "survey"
+kind = "survey"
+weight = -1.0
+survey = { center = [5.0, 5.0], length = 4.0, width = 4.0, spacing = 0.0 }
+score = { prior = 5.0 }
+[[tasks]]
+name = "home"
+kind = "transit"
+weight = 1.0
+score = { prior = 6.0 }
+[[transitions]]
+from = "survey"
+event = "done"
+to = "hom"
+"#;
+    let found = problems(text);
+    let at: Vec<(usize, usize)> = found.iter().map(|p| (p.line, p.column)).collect();
+    // Line 5 `weight = -1.0`: the value after `weight = ` (9 characters) is at column 10;
+    // line 6 `survey = {`: the table after `survey = ` (9 characters), column 10; the
+    // transition is the `[[transitions]]` entry starting line 13.
+    assert_eq!(at, [(5, 10), (6, 10), (13, 1)], "{found:#?}");
+    assert!(
+        found[0]
+            .message
+            .starts_with("weight must be a finite number >= 0, got -1"),
+        "{found:#?}"
+    );
+    assert_eq!(found[1].message, "survey spacing must be > 0 m, got 0");
+    assert_eq!(
+        found[2].message,
+        "unknown task in transition `to` \"hom\"; known: survey, home, start, end"
+    );
+    // One line per problem, each `path:line:column: message`.
+    let shown = parse(text).unwrap_err().to_string();
+    let lines: Vec<&str> = shown.lines().collect();
+    assert_eq!(lines.len(), 3, "{shown}");
+    assert!(lines[0].starts_with("dir/scenario.toml:5:10: weight must be"));
+    assert_eq!(
+        lines[1],
+        "dir/scenario.toml:6:10: survey spacing must be > 0 m, got 0"
+    );
+    assert!(lines[2].starts_with("dir/scenario.toml:13:1: unknown task in transition"));
+}
+
+/// A mistake that makes a later check meaningless is reported alone: a survey rejected for
+/// its spacing is not also "missing", and a misspelt fuzzy input does not also leave the
+/// input it meant unbound.
+#[test]
+fn checks_that_depend_on_a_rejected_value_are_skipped() {
+    let fis = crate::fixture("fis/case-study-1-5set.toml");
+    let text = format!(
+        r#"name = "s"
+[map]
+size = [10.0, 10.0]
+[vehicle]
+start = [1.0, 1.0]
+[[autonomy]]
+name = "A*"
+planner = "astar"
+[[tasks]]
+name = "lines"
+kind = "survey"
+survey = {{ center = [5, 5], length = 4, width = 4, spacing = -1 }}
+score = {{ fis = "{}", inputs = {{ distance = "total_distance", cppa = "cpa" }} }}
+"#,
+        fis.display()
+    );
+    let found = problems(&text);
+    let messages: Vec<&str> = found.iter().map(|p| p.message.as_str()).collect();
+    assert_eq!(messages.len(), 2, "{found:#?}");
+    assert_eq!(found[0].line, 12);
+    assert_eq!(messages[0], "survey spacing must be > 0 m, got -1");
+    assert_eq!(found[1].line, 13);
+    assert!(
+        messages[1].starts_with("metric \"cpa\" is bound to \"cppa\", which is not an input"),
+        "{found:#?}"
+    );
+}
+
+/// The hash covers the scenario text and then each referenced file's bytes, in reference
+/// order, a file named twice counted twice. Expected values: `cat` of those files piped to
+/// `sha256sum`; for the case studies they are also the hashes in the reports written before
+/// issue 11's restructuring (/tmp/base/full/case-study-N/report.json).
+#[test]
+fn the_hash_covers_the_text_and_every_referenced_file_in_order() {
+    // cat fixtures/case-study-1.toml fixtures/fis/case-study-1-5set.toml \
+    //     fixtures/fis/case-study-1-3set.toml | sha256sum
+    let one = Scenario::load(crate::fixture("case-study-1.toml")).unwrap();
+    assert_eq!(
+        one.hash,
+        "8bc4f622eef4f8b9d4e70ce14564fe28221adfee3609d090955f49df5d64ef4a"
+    );
+    // Case Study IV scores two transits with the same system: it is hashed twice.
+    // cat fixtures/case-study-4.toml fixtures/fis/case-study-1-5set.toml \
+    //     fixtures/fis/case-study-3.toml fixtures/fis/case-study-1-5set.toml | sha256sum
+    let four = Scenario::load(crate::fixture("case-study-4.toml")).unwrap();
+    assert_eq!(
+        four.hash,
+        "4ec55fe411767a088d914c81825062882b2395f665abc6b43a7fdb0b33da74fe"
+    );
+    let names: Vec<String> = four
+        .referenced_files
+        .iter()
+        .map(|f| f.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "case-study-1-5set.toml",
+            "case-study-3.toml",
+            "case-study-1-5set.toml"
+        ]
+    );
+
+    // A map file comes first. Python: sha256(text + maps/ch2-u-shape.toml +
+    // fis/case-study-1-5set.toml twice).
+    let text = r#"name = "files"
+map = "maps/ch2-u-shape.toml"
+[[tasks]]
+name = "go"
+kind = "transit"
+score = { fis = "fis/case-study-1-5set.toml", inputs = { distance = "total_distance", cpa = "cpa" } }
+[[objectives]]
+name = "again"
+score = { fis = "fis/case-study-1-5set.toml", inputs = { distance = "total_distance", cpa = "cpa" } }
+"#;
+    let s = Scenario::from_toml_str(text, &crate::fixture("inline.toml")).unwrap();
+    assert_eq!(
+        s.hash,
+        "e59daf16f88259c634ac4a53ee1a5ac1580d489a1f67c0d98b70e9c0e983ca44"
+    );
+    assert!(s.map.is_some());
+    // A ROS map: the yaml is hashed, not the image it names. Python: sha256(text +
+    // ch3-harbour/map.yaml).
+    let text = r#"name = "harbour"
+map = "ch3-harbour/map.yaml"
+[[tasks]]
+name = "go"
+kind = "transit"
+score = { prior = 5.0 }
+"#;
+    let s = Scenario::from_toml_str(text, &crate::fixture("inline.toml")).unwrap();
+    assert_eq!(
+        s.hash,
+        "b90db56dd7455c7f3a7e5993f9417039a6870ccf652e04ae078108b00e07ff20"
+    );
+    assert_eq!(s.referenced_files, [crate::fixture("ch3-harbour/map.yaml")]);
+}
+
+/// Every default is resolved once, at build, to the value its field documents.
+#[test]
+fn defaults_are_resolved_at_build() {
+    let text = r#"
+name = "defaults"
+[map]
+size = [40.0, 40.0]
+[vehicle]
+start = [1.0, 1.0]
+[[autonomy]]
+name = "A*"
+planner = "astar"
+[[autonomy]]
+name = "fast"
+planner = "astar"
+speed = 1.5
+[[tasks]]
+name = "station"
+kind = "station-keep"
+station = [10.0, 10.0]
+goal_tolerance = 0.4
+[[tasks]]
+name = "dock"
+kind = "dock"
+dock = [20.0, 20.0]
+capture_radius = 0.3
+[[tasks]]
+name = "dock-tight"
+kind = "dock"
+dock = [20.0, 20.0]
+goal_tolerance = 0.05
+[[tasks]]
+name = "search"
+kind = "search"
+object = [5.0, 5.0]
+[[tasks]]
+name = "lines"
+kind = "survey"
+survey = { center = [20, 20], length = 10, width = 8, spacing = 2.0 }
+"#;
+    let s = parse(text).unwrap();
+    // TUPPS: a 0.9 m hull, so a lookahead of 1.8 m; cruise at 0.5 m/s unless told.
+    assert_eq!(s.vehicle.config.length, 0.9);
+    assert_eq!(s.vehicle.lookahead, 1.8);
+    assert_eq!(s.vehicle.speed, 0.5);
+    assert_eq!(s.autonomies[0].speed, 0.5);
+    assert_eq!(s.autonomies[1].speed, 1.5);
+    let g = |i: usize| &s.tasks[i].geometry;
+    // Zone: five times the 0.4 m tolerance; hold 60 s.
+    assert_eq!((g(0).zone_radius, g(0).hold), (2.0, 60.0));
+    // Capture 0.3 m given: approach 10 x 0.3 = 3 m.
+    assert_eq!((g(1).capture_radius, g(1).approach_radius), (0.3, 3.0));
+    // Capture defaults to the 0.05 m tolerance; approach at least 10 x 0.1 = 1 m.
+    assert_eq!((g(2).capture_radius, g(2).approach_radius), (0.05, 1.0));
+    assert_eq!(g(3).match_radius, 5.0);
+    // Survey: a quarter of the 2 m spacing, 90 % coverage.
+    let sv = g(4).survey.as_ref().unwrap();
+    assert_eq!((sv.tolerance, sv.min_coverage), (0.5, 0.9));
+}
