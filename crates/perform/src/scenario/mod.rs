@@ -129,6 +129,7 @@
 //! `scoring`), recording problems in a shared `context`; `load` reads the files and hashes
 //! what it read.
 //!
+//! [`Param`]: crate::Param
 //! [`PerformError::Scenario`]: crate::PerformError::Scenario
 //! [`ScenarioProblem`]: crate::ScenarioProblem
 

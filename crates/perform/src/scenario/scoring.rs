@@ -2,7 +2,7 @@
 //! from the scenario's `score`, `given` and `subtasks` keys.
 
 use super::context::{Context, unknown};
-use super::raw::{RawGiven, RawItemRef, RawScore};
+use super::raw::{RawGiven, RawItem, RawItemRef, RawScore};
 use crate::metrics::{Metric, MetricValue};
 use crate::score::Score;
 use it2fuzzy::System;
@@ -171,8 +171,8 @@ pub(super) fn item(
     })
 }
 
-/// The item's own given values, and what its score and subtasks see: those over the
-/// inherited ones.
+/// The item's own given values: those that pass, and every name with its value (`None`
+/// if rejected) for its score and subtasks to see.
 fn given_values(
     cx: &mut Context<'_>,
     given: &RawGiven,
@@ -189,11 +189,9 @@ fn given_values(
     (values, visible)
 }
 
-fn subtasks(
-    cx: &mut Context<'_>,
-    raw: &[Spanned<super::raw::RawItem>],
-    visible: &Visible,
-) -> Vec<ScoredItem> {
+/// The subtasks that build, each named once, scored, without a group; weighted all or
+/// none.
+fn subtasks(cx: &mut Context<'_>, raw: &[Spanned<RawItem>], visible: &Visible) -> Vec<ScoredItem> {
     let mut subs = Vec::with_capacity(raw.len());
     for (i, s) in raw.iter().enumerate() {
         let sr = s.get_ref();
