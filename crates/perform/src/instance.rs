@@ -294,24 +294,24 @@ fn task_plan(s: &mut ParamSampler, name: &str, spec: &TaskSpec) -> Result<TaskPl
             survey,
             planned: sv.planned,
             acceptance_radius: g.goal_tolerance,
-            line_tolerance: sv.tolerance(),
-            min_coverage: sv.min_coverage(),
+            line_tolerance: sv.tolerance,
+            min_coverage: sv.min_coverage,
         })
     } else if let Some(st) = &g.station {
         Flight::Station(StationPlan {
             station: point(s, &format!("tasks.{name}.station"), st),
-            zone_radius: g.zone_radius.unwrap_or(5.0 * g.goal_tolerance),
-            hold: g.hold.unwrap_or(60.0),
+            zone_radius: g.zone_radius,
+            hold: g.hold,
             acceptance_radius: g.goal_tolerance,
         })
     } else if let Some(dock) = &g.dock {
-        let capture = g.capture_radius.unwrap_or(g.goal_tolerance).max(1e-3);
+        let capture = g.capture_radius.max(1e-3);
         Flight::Dock {
             route: RoutePlan {
                 via: vec![point(s, &format!("tasks.{name}.dock"), dock)],
                 acceptance_radius: capture,
             },
-            approach_radius: g.approach_radius.unwrap_or(10.0 * capture.max(0.1)),
+            approach_radius: g.approach_radius,
         }
     } else {
         Flight::None
@@ -319,7 +319,7 @@ fn task_plan(s: &mut ParamSampler, name: &str, spec: &TaskSpec) -> Result<TaskPl
     let search = g.object.as_ref().map(|o| SearchPlan {
         detections: g.detections.clone(),
         truth: Point::new(o[0].nominal(), o[1].nominal()),
-        match_radius: g.match_radius.unwrap_or(5.0),
+        match_radius: g.match_radius,
     });
     Ok(TaskPlan {
         flight,

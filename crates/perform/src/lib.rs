@@ -107,7 +107,7 @@ mod scoring;
 mod sha256;
 mod track;
 
-pub use error::PerformError;
+pub use error::{PerformError, ScenarioProblem};
 pub use event::RunEvent;
 pub use logged::{LogScore, read_track, score_track};
 pub use metrics::{Metric, MetricValue};

@@ -13,7 +13,7 @@ pub(crate) fn next_for(
     let trig = scenario
         .triggers
         .iter()
-        .find(|t| &t.from == from && t.on == on.name())?;
+        .find(|t| &t.from == from && t.on == on)?;
     scenario
         .mission
         .next(MissionNode::Task(i), &trig.event)
@@ -26,5 +26,5 @@ pub(crate) fn has_trigger(scenario: &Scenario, i: usize, on: RunEvent) -> bool {
     scenario
         .triggers
         .iter()
-        .any(|t| &t.from == from && t.on == on.name())
+        .any(|t| &t.from == from && t.on == on)
 }

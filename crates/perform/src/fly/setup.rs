@@ -118,12 +118,9 @@ impl<'a> Flyer<'a> {
             stop_when_finished: true,
         };
         let los = LosParams {
-            lookahead: scenario
-                .vehicle
-                .lookahead
-                .unwrap_or(2.0 * scenario.vehicle.config.length),
+            lookahead: scenario.vehicle.lookahead,
             acceptance_radius: 0.5,
-            speed: autonomy.speed.or(scenario.vehicle.speed).unwrap_or(0.5),
+            speed: autonomy.speed,
             integral_gain: 0.0,
             lead_to_start: true,
         };
