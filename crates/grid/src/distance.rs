@@ -56,6 +56,121 @@ pub struct DistanceField {
     nearest: Vec<Cell>,
 }
 
+const INF: Real = Real::INFINITY;
+
+/// Pass 1, columns: for every cell, the row of the nearest obstacle in its column (-1:
+/// none), ties to the row below; swept row by row over all columns at once so memory is
+/// read in order.
+fn nearest_rows(obstacle: &[bool], w: usize, h: usize) -> Vec<i32> {
+    let mut row_of = vec![-1i32; w * h];
+    let mut last = vec![-1i32; w];
+    for y in 0..h {
+        let row = &mut row_of[y * w..(y + 1) * w];
+        for x in 0..w {
+            if obstacle[y * w + x] {
+                last[x] = y as i32;
+            }
+            row[x] = last[x];
+        }
+    }
+    last.fill(-1);
+    for y in (0..h).rev() {
+        let yi = y as i32;
+        let row = &mut row_of[y * w..(y + 1) * w];
+        for x in 0..w {
+            if obstacle[y * w + x] {
+                last[x] = yi;
+            }
+            // The nearest below (already in `row`) or above (`last`), ties to below.
+            if last[x] >= 0 && (row[x] < 0 || last[x] - yi < yi - row[x]) {
+                row[x] = last[x];
+            }
+        }
+    }
+    row_of
+}
+
+/// Pass 2's lower envelope of the parabolas `(x - q)^2 + f(q)` over one row's finite
+/// `f(q)`, the squared column distances of pass 1. The buffers are reused from row to row.
+struct Envelope {
+    f: Vec<Real>,
+    /// Columns of the parabolas on the envelope, left to right.
+    v: Vec<usize>,
+    /// `z[i]..z[i + 1]` is where parabola `v[i]` is lowest.
+    z: Vec<Real>,
+    /// Index of the last parabola in `v`; -1 when the row has no finite `f`.
+    k: isize,
+}
+
+impl Envelope {
+    fn new(w: usize) -> Self {
+        Self {
+            f: vec![INF; w],
+            v: vec![0usize; w],
+            z: vec![0.0 as Real; w + 1],
+            k: -1,
+        }
+    }
+
+    /// Builds the envelope of row `yi`, whose columns' nearest obstacle rows are `rows`.
+    fn build(&mut self, yi: i32, rows: &[i32]) {
+        let Self { f, v, z, k } = self;
+        for (fx, &r) in f.iter_mut().zip(rows) {
+            *fx = if r >= 0 {
+                let d = (yi - r) as Real;
+                d * d
+            } else {
+                INF
+            };
+        }
+        *k = -1;
+        for q in 0..f.len() {
+            if f[q] == INF {
+                continue;
+            }
+            if *k < 0 {
+                *k = 0;
+                v[0] = q;
+                z[0] = -INF;
+                z[1] = INF;
+                continue;
+            }
+            let qf = q as Real;
+            let fq = f[q] + qf * qf;
+            let meet = |p: usize| {
+                let pf = p as Real;
+                (fq - (f[p] + pf * pf)) / (2.0 * (qf - pf))
+            };
+            // z[0] is -inf, so this stops at k = 0 at the latest.
+            let mut s = meet(v[*k as usize]);
+            while s <= z[*k as usize] {
+                *k -= 1;
+                s = meet(v[*k as usize]);
+            }
+            *k += 1;
+            v[*k as usize] = q;
+            z[*k as usize] = s;
+            z[*k as usize + 1] = INF;
+        }
+    }
+
+    /// The squared distance (in cells) from column `x` to the envelope and the column of
+    /// the parabola attaining it; `None` when the row has no obstacle. Columns must be
+    /// asked left to right with the same `j`, which walks along the envelope.
+    fn at(&self, x: usize, j: &mut usize) -> Option<(Real, usize)> {
+        if self.k < 0 {
+            return None;
+        }
+        let xf = x as Real;
+        while self.z[*j + 1] < xf {
+            *j += 1;
+        }
+        let p = self.v[*j];
+        let dx = xf - p as Real;
+        Some((dx * dx + self.f[p], p))
+    }
+}
+
 impl DistanceField {
     /// The field of `grid` with non-free cells as obstacles and an open boundary.
     pub fn new(grid: &OccupancyGrid) -> Self {
@@ -91,94 +206,23 @@ impl DistanceField {
             "mask size must match the geometry"
         );
         let (w, h) = (geometry.width() as usize, geometry.height() as usize);
-        const INF: Real = Real::INFINITY;
-        // Pass 1, columns: the row of the nearest obstacle in the same column (-1: none),
-        // swept row by row over all columns at once so memory is read in order.
-        let mut row_of = vec![-1i32; w * h];
-        let mut last = vec![-1i32; w];
-        for y in 0..h {
-            let row = &mut row_of[y * w..(y + 1) * w];
-            for x in 0..w {
-                if obstacle[y * w + x] {
-                    last[x] = y as i32;
-                }
-                row[x] = last[x];
-            }
-        }
-        last.fill(-1);
-        for y in (0..h).rev() {
-            let yi = y as i32;
-            let row = &mut row_of[y * w..(y + 1) * w];
-            for x in 0..w {
-                if obstacle[y * w + x] {
-                    last[x] = yi;
-                }
-                // The nearest below (already in `row`) or above (`last`), ties to below.
-                if last[x] >= 0 && (row[x] < 0 || last[x] - yi < yi - row[x]) {
-                    row[x] = last[x];
-                }
-            }
-        }
-        // Pass 2, rows: lower envelope of parabolas (x - q)^2 + f(q) over the finite f(q).
+        let row_of = nearest_rows(obstacle, w, h);
+        // Pass 2, rows: the lower envelope of each row's parabolas gives the nearest column.
         let res = geometry.resolution();
         let mut distance = vec![INF; w * h];
         let mut nearest = vec![NONE; w * h];
-        let mut f = vec![INF; w];
-        let mut v = vec![0usize; w];
-        let mut z = vec![0.0 as Real; w + 1];
+        let mut envelope = Envelope::new(w);
         for y in 0..h {
             let yi = y as i32;
             let rows = &row_of[y * w..(y + 1) * w];
-            for (fx, &r) in f.iter_mut().zip(rows) {
-                *fx = if r >= 0 {
-                    let d = (yi - r) as Real;
-                    d * d
-                } else {
-                    INF
-                };
-            }
-            let mut k: isize = -1;
-            for q in 0..w {
-                if f[q] == INF {
-                    continue;
-                }
-                if k < 0 {
-                    k = 0;
-                    v[0] = q;
-                    z[0] = -INF;
-                    z[1] = INF;
-                    continue;
-                }
-                let qf = q as Real;
-                let fq = f[q] + qf * qf;
-                let meet = |p: usize| {
-                    let pf = p as Real;
-                    (fq - (f[p] + pf * pf)) / (2.0 * (qf - pf))
-                };
-                // z[0] is -inf, so this stops at k = 0 at the latest.
-                let mut s = meet(v[k as usize]);
-                while s <= z[k as usize] {
-                    k -= 1;
-                    s = meet(v[k as usize]);
-                }
-                k += 1;
-                v[k as usize] = q;
-                z[k as usize] = s;
-                z[k as usize + 1] = INF;
-            }
+            envelope.build(yi, rows);
             let out_d = &mut distance[y * w..(y + 1) * w];
             let out_n = &mut nearest[y * w..(y + 1) * w];
             let mut j = 0usize;
             for x in 0..w {
                 let mut d2 = INF;
-                if k >= 0 {
-                    let xf = x as Real;
-                    while z[j + 1] < xf {
-                        j += 1;
-                    }
-                    let p = v[j];
-                    let dx = xf - p as Real;
-                    d2 = dx * dx + f[p];
+                if let Some((e2, p)) = envelope.at(x, &mut j) {
+                    d2 = e2;
                     out_n[x] = Cell::new(p as i32, rows[p]);
                 }
                 if boundary_is_obstacle {

@@ -6,12 +6,15 @@
 //! with its true obstacles, buffer, vehicle radius, start, goal and planner parameters) and
 //! the [`CollisionChecker`] trait that planners query, implemented exactly by
 //! [`OccupancyGrid`] (cells as closed squares) and by [`ShapeChecker`] (inflated shapes).
-//! An [`ObstacleSet`] holds obstacles with their parry shapes ([`PreparedShape`]) built once
-//! and shared, cheaply cloned, by the checker, the simulator's world and the closest point
-//! of approach.
+//! An [`ObstacleSet`] holds validated obstacles with their parry shapes ([`PreparedShape`])
+//! built once and shared, cheaply cloned, by the checker ([`ShapeChecker::from_set`]), the
+//! simulator's world and the closest point of approach ([`ObstacleSet::segment_distance`]).
 //! [`DistanceField`] is the exact Euclidean distance transform; [`LayeredGrid`] combines a
-//! static and a dynamic layer for replanning; [`svg::SvgMap`] draws it all. [`TomlSource`]
-//! turns TOML byte offsets into the line and column every loader's messages carry.
+//! static and a dynamic layer for replanning; [`svg::SvgMap`] draws it all, with
+//! [`Obstacle::outline`]. Segment and polyline geometry ([`point_segment_distance`],
+//! [`point_polyline_distance`], [`polyline_length`]) is here once for the metrics and
+//! figures; [`TomlSource`] turns TOML byte offsets into the line and column every
+//! loader's messages carry.
 //!
 //! # Frame and conventions
 //!
@@ -79,9 +82,11 @@
 //!
 //! - Loaders: Moving AI `.map` / `.scen` ([`movingai`]), ROS `map.yaml` + PGM/PNG ([`ros`],
 //!   also saving), map TOML and ASCII art ([`Map`]); every failure a located, typed
-//!   [`GridError`], never a panic.
+//!   [`GridError`], never a panic; TOML locations by [`TomlSource`].
 //! - Exact geometry: supercover line of sight ([`los`]), closed-form shape queries with exact
-//!   orientation predicates, true Minkowski inflation ([`raster`]).
+//!   orientation predicates, true Minkowski inflation ([`raster`]); parry queries over an
+//!   [`ObstacleSet`] prepared once (segment distance with where it is attained, contact,
+//!   nearest obstacle); point-to-segment and point-to-polyline distance, polyline length.
 //! - Exact Euclidean distance transform in linear time (Felzenszwalb-Huttenlocher 2012) with
 //!   nearest obstacle, direction, bilinear sampling, gradient and path clearance.
 //! - Static + dynamic layers with revisions and change sets ([`layers`]).
