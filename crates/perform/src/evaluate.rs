@@ -207,48 +207,57 @@ pub fn score_item(
             inputs,
             output,
             ..
-        } => {
-            let mut values = Vec::with_capacity(inputs.len());
-            let mut crisp = Vec::with_capacity(inputs.len());
-            for b in inputs {
-                let v = get(&b.metric)?;
-                let x = input_crisp(system, b, v, &item.name)?;
-                if !x.is_finite() {
-                    return Err(PerformError::InvalidValue {
-                        name: format!("{}: metric {}", item.name, b.metric),
-                        value: x.to_string(),
-                        reason: "must be finite".into(),
-                    });
-                }
-                crisp.push(x);
-                values.push(InputValue {
-                    input: b.input.clone(),
-                    metric: b.metric.clone(),
-                    value: v.clone(),
-                    crisp: x,
-                });
-            }
-            let eval = system
-                .evaluate_detailed(&crisp)
-                .map_err(|e| PerformError::Fuzzy {
-                    system: system.name().to_string(),
-                    reason: e.to_string(),
-                })?;
-            let c = eval.output_at(*output).map_err(|e| PerformError::Fuzzy {
-                system: system.name().to_string(),
-                reason: format!("{e} (item {:?})", item.name),
-            })?;
-            Ok(ItemScore {
-                name: item.name.clone(),
-                weight: item.weight,
-                method: format!("fis:{}", system.name()),
-                score: Score::new(c.lower, c.upper, c.crisp)?,
-                inputs: values,
-                subtasks: Vec::new(),
-                output_set: eval.aggregated(*output).cloned(),
-            })
-        }
+        } => fuzzy_score(item, system, inputs, *output, get),
     }
+}
+
+/// A fuzzy score: every bound metric through `system`, then output `output`.
+fn fuzzy_score<'m>(
+    item: &ScoredItem,
+    system: &System,
+    inputs: &[InputBinding],
+    output: usize,
+    get: impl Fn(&str) -> Result<&'m MetricValue, PerformError>,
+) -> Result<ItemScore, PerformError> {
+    let mut values = Vec::with_capacity(inputs.len());
+    let mut crisp = Vec::with_capacity(inputs.len());
+    for b in inputs {
+        let v = get(&b.metric)?;
+        let x = input_crisp(system, b, v, &item.name)?;
+        if !x.is_finite() {
+            return Err(PerformError::InvalidValue {
+                name: format!("{}: metric {}", item.name, b.metric),
+                value: x.to_string(),
+                reason: "must be finite".into(),
+            });
+        }
+        crisp.push(x);
+        values.push(InputValue {
+            input: b.input.clone(),
+            metric: b.metric.clone(),
+            value: v.clone(),
+            crisp: x,
+        });
+    }
+    let eval = system
+        .evaluate_detailed(&crisp)
+        .map_err(|e| PerformError::Fuzzy {
+            system: system.name().to_string(),
+            reason: e.to_string(),
+        })?;
+    let c = eval.output_at(output).map_err(|e| PerformError::Fuzzy {
+        system: system.name().to_string(),
+        reason: format!("{e} (item {:?})", item.name),
+    })?;
+    Ok(ItemScore {
+        name: item.name.clone(),
+        weight: item.weight,
+        method: format!("fis:{}", system.name()),
+        score: Score::new(c.lower, c.upper, c.crisp)?,
+        inputs: values,
+        subtasks: Vec::new(),
+        output_set: eval.aggregated(output).cloned(),
+    })
 }
 
 /// The scoring-tree nodes of subtask results, with their weights (equal when none given).

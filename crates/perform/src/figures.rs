@@ -246,6 +246,17 @@ impl Chart {
                     .set("height", num(self.h))
                     .set("fill", "#ffffff"),
             );
+        let axes = self.axes();
+        let legend = (!self.legend.is_empty()).then(|| self.legend_group());
+        doc = doc.add(self.body).add(axes);
+        if let Some(g) = legend {
+            doc = doc.add(g);
+        }
+        doc.to_string()
+    }
+
+    /// The frame, ticks, axis labels and title.
+    fn axes(&self) -> Group {
         let (x0, x1) = (self.px(self.x[0]), self.px(self.x[1]));
         let (y0, y1) = (self.py(self.y[0]), self.py(self.y[1]));
         let mut axes = Group::new().set("class", "axes");
@@ -318,31 +329,32 @@ impl Chart {
                     .set("text-anchor", "middle")
                     .set("font-size", 14),
             );
-        doc = doc.add(self.body).add(axes);
-        if !self.legend.is_empty() {
-            let mut g = Group::new().set("class", "legend");
-            for (k, (label, colour, dashed)) in self.legend.iter().enumerate() {
-                let y = self.top + 14.0 + 16.0 * k as f64;
-                let x = self.w - self.right + 12.0;
-                let mut l = Line::new()
-                    .set("x1", num(x))
-                    .set("x2", num(x + 22.0))
-                    .set("y1", num(y - 4.0))
-                    .set("y2", num(y - 4.0))
-                    .set("stroke", colour.clone())
-                    .set("stroke-width", 3);
-                if *dashed {
-                    l = l.set("stroke-dasharray", "4 3");
-                }
-                g = g.add(l).add(
-                    Text::new(label.clone())
-                        .set("x", num(x + 28.0))
-                        .set("y", num(y)),
-                );
+        axes
+    }
+
+    /// The legend, in the right margin.
+    fn legend_group(&self) -> Group {
+        let mut g = Group::new().set("class", "legend");
+        for (k, (label, colour, dashed)) in self.legend.iter().enumerate() {
+            let y = self.top + 14.0 + 16.0 * k as f64;
+            let x = self.w - self.right + 12.0;
+            let mut l = Line::new()
+                .set("x1", num(x))
+                .set("x2", num(x + 22.0))
+                .set("y1", num(y - 4.0))
+                .set("y2", num(y - 4.0))
+                .set("stroke", colour.clone())
+                .set("stroke-width", 3);
+            if *dashed {
+                l = l.set("stroke-dasharray", "4 3");
             }
-            doc = doc.add(g);
+            g = g.add(l).add(
+                Text::new(label.clone())
+                    .set("x", num(x + 28.0))
+                    .set("y", num(y)),
+            );
         }
-        doc.to_string()
+        g
     }
 }
 

@@ -33,7 +33,9 @@ impl<'a> Context<'a> {
 
     /// Records a problem at byte `offset` of the text (`None`: location unknown).
     pub fn at_offset(&mut self, offset: Option<usize>, message: impl Into<String>) {
-        let (line, column) = offset.map_or((0, 0), |o| line_column(self.text, o));
+        let (line, column) = offset.map_or((0, 0), |o| {
+            grid::TomlSource::new(self.text, self.path).line_column(o)
+        });
         self.problems.push(ScenarioProblem {
             line,
             column,
@@ -129,31 +131,7 @@ pub(super) struct Built<T> {
     pub referenced_files: Vec<PathBuf>,
 }
 
-/// 1-based line and column (in characters) of byte `offset` of `text`.
-fn line_column(text: &str, offset: usize) -> (usize, usize) {
-    let offset = offset.min(text.len());
-    let before = &text[..offset];
-    let line = before.matches('\n').count() + 1;
-    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-    (line, before[line_start..].chars().count() + 1)
-}
-
 /// "unknown task "x"; known: a, b".
 pub(super) fn unknown(what: &str, name: &str, known: &[String]) -> String {
     format!("unknown {what} {name:?}; known: {}", known.join(", "))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::line_column;
-
-    #[test]
-    fn line_column_counts_characters_from_one() {
-        let text = "a = 1\nb = \"é\"x\n";
-        assert_eq!(line_column(text, 0), (1, 1));
-        assert_eq!(line_column(text, 6), (2, 1));
-        // "é" is two bytes but one column: `x` is at byte 14, column 8.
-        assert_eq!(line_column(text, 14), (2, 8));
-        assert_eq!(line_column(text, 1000), (3, 1));
-    }
 }
