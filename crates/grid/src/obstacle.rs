@@ -104,6 +104,43 @@ impl Obstacle {
         }
     }
 
+    /// The same shape moved by `offset` metres (east, north).
+    ///
+    /// ```
+    /// use grid::Obstacle;
+    /// let c = Obstacle::Circle { center: [1.0, 2.0], radius: 0.5 };
+    /// let moved = c.translated([3.0, -1.0]);
+    /// assert_eq!(moved, Obstacle::Circle { center: [4.0, 1.0], radius: 0.5 });
+    /// ```
+    pub fn translated(&self, offset: [Real; 2]) -> Obstacle {
+        let sh = |p: [Real; 2]| [p[0] + offset[0], p[1] + offset[1]];
+        match self {
+            Obstacle::Rectangle { min, max } => Obstacle::Rectangle {
+                min: sh(*min),
+                max: sh(*max),
+            },
+            Obstacle::RotatedRectangle {
+                center,
+                size,
+                angle,
+            } => Obstacle::RotatedRectangle {
+                center: sh(*center),
+                size: *size,
+                angle: *angle,
+            },
+            Obstacle::Circle { center, radius } => Obstacle::Circle {
+                center: sh(*center),
+                radius: *radius,
+            },
+            Obstacle::ConvexPolygon { points } => Obstacle::ConvexPolygon {
+                points: points.iter().map(|p| sh(*p)).collect(),
+            },
+            Obstacle::Polygon { points } => Obstacle::Polygon {
+                points: points.iter().map(|p| sh(*p)).collect(),
+            },
+        }
+    }
+
     /// Checks that every number is finite and the shape is not degenerate.
     ///
     /// # Errors

@@ -178,7 +178,7 @@ impl Instance {
         let mut unknown = Vec::new();
         for (i, o) in scenario.obstacles.iter().enumerate() {
             let d = s.sample_point(&format!("obstacles[{i}].offset"), &o.offset);
-            let moved = translated(&o.shape, d);
+            let moved = o.shape.translated(d);
             moved.validate().map_err(|source| PerformError::Grid {
                 context: format!("obstacles[{i}] moved by offset {d:?}"),
                 source,
@@ -216,36 +216,6 @@ impl Instance {
         truth.extend(self.known.iter().cloned());
         truth.extend(self.unknown.iter().cloned());
         truth
-    }
-}
-
-/// `o` moved by `d` metres.
-fn translated(o: &Obstacle, d: [Real; 2]) -> Obstacle {
-    let sh = |p: [Real; 2]| [p[0] + d[0], p[1] + d[1]];
-    match o {
-        Obstacle::Rectangle { min, max } => Obstacle::Rectangle {
-            min: sh(*min),
-            max: sh(*max),
-        },
-        Obstacle::RotatedRectangle {
-            center,
-            size,
-            angle,
-        } => Obstacle::RotatedRectangle {
-            center: sh(*center),
-            size: *size,
-            angle: *angle,
-        },
-        Obstacle::Circle { center, radius } => Obstacle::Circle {
-            center: sh(*center),
-            radius: *radius,
-        },
-        Obstacle::ConvexPolygon { points } => Obstacle::ConvexPolygon {
-            points: points.iter().map(|p| sh(*p)).collect(),
-        },
-        Obstacle::Polygon { points } => Obstacle::Polygon {
-            points: points.iter().map(|p| sh(*p)).collect(),
-        },
     }
 }
 

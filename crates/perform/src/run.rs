@@ -16,7 +16,7 @@
 //! scores.
 
 use crate::evaluate::Metrics;
-use crate::fly;
+use crate::fly::{self, Trial};
 use crate::instance::{Flight, FlightSettings, Instance};
 use crate::metrics::extract::{
     Extraction, RunContext, SurveyLines, by_name, reference_path, search_metrics,
@@ -64,18 +64,17 @@ pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunSet, PerformE
             runs.push(score_only(scenario, &tree, index, &instance));
             continue;
         }
+        let truth = RunContext::new(scenario, &instance)?;
+        let trial = Trial {
+            scenario,
+            settings,
+            fast: options.fast,
+            instance: &instance,
+            truth: &truth,
+        };
         for (ai, autonomy) in scenario.autonomies.iter().enumerate() {
             let mut r = empty_run(scenario, index, &instance, Some(autonomy));
-            fly_and_score(
-                scenario,
-                &tree,
-                settings,
-                options.fast,
-                &instance,
-                ai,
-                autonomy,
-                &mut r,
-            );
+            fly_and_score(&trial, &tree, ai, autonomy, &mut r);
             runs.push(r);
         }
     }
@@ -97,18 +96,15 @@ pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunSet, PerformE
 }
 
 /// One autonomy's run of one instance: fly, measure, score.
-#[allow(clippy::too_many_arguments)]
 fn fly_and_score(
-    scenario: &Scenario,
+    trial: &Trial<'_>,
     tree: &ScoringTree,
-    settings: FlightSettings,
-    fast: bool,
-    instance: &Instance,
     ai: usize,
     autonomy: &AutonomySpec,
     r: &mut RunResult,
 ) {
-    let flown = match fly::fly(scenario, settings, fast, instance, ai, autonomy, r) {
+    let (scenario, instance) = (trial.scenario, trial.instance);
+    let flown = match fly::fly(trial, ai, autonomy, r) {
         Ok(f) => f,
         Err(e) => {
             r.fail(e);
@@ -117,7 +113,7 @@ fn fly_and_score(
     };
     match track_from_log(&flown.log) {
         Ok(track) => {
-            if let Err(e) = measure_run(scenario, instance, &track, flown.mission_completed, r) {
+            if let Err(e) = measure_run(trial.truth, instance, &track, flown.mission_completed, r) {
                 r.fail(e);
             }
         }
@@ -223,13 +219,12 @@ fn score_only(
 /// Measures every flown task over its window of `track`, and the objectives over the whole
 /// run.
 fn measure_run(
-    scenario: &Scenario,
+    ctx: &RunContext,
     instance: &Instance,
     track: &Track,
     mission_completed: bool,
     result: &mut RunResult,
 ) -> Result<(), PerformError> {
-    let ctx = RunContext::new(scenario, instance)?;
     let mut survey: Option<(Vec<[Point; 2]>, Real, Real)> = None;
     for (tr, plan) in result.tasks.iter_mut().zip(&instance.tasks) {
         let (Some(t0), Some(t1)) = (tr.start_time, tr.end_time) else {
@@ -253,7 +248,7 @@ fn measure_run(
             let all = survey.get_or_insert_with(|| (Vec::new(), s.line_tolerance, s.min_coverage));
             all.0.extend(s.survey.lines.iter().copied());
         }
-        let mut m = Extraction::task(&ctx, plan, &reference).measure(&w)?;
+        let mut m = Extraction::task(ctx, plan, &reference).measure(&w)?;
         m.insert(Metric::Replans, MetricValue::Number(tr.replans as Real));
         if let Some(c) = tr.metrics.remove(Metric::Completed.name()) {
             m.insert(Metric::Completed, c);
@@ -270,7 +265,7 @@ fn measure_run(
         });
     let replans: usize = result.tasks.iter().map(|t| t.replans).sum();
     for o in &mut result.objectives {
-        let mut m = Extraction::objective(&ctx, lines).measure(track)?;
+        let mut m = Extraction::objective(ctx, lines).measure(track)?;
         m.insert(Metric::Replans, MetricValue::Number(replans as Real));
         // The objective is complete when the mission flow reached its end (a return on the
         // battery warning counts; a task with no transition for what happened does not).

@@ -31,6 +31,7 @@ mod segment;
 mod setup;
 
 use crate::instance::{FlightSettings, Instance};
+use crate::metrics::extract::RunContext;
 use crate::result::{RunResult, SegmentEnd};
 use crate::scenario::{AutonomySpec, Scenario};
 use crate::{MetricValue, MissionNode, PerformError};
@@ -42,6 +43,17 @@ use vehicle_sim::{StartState, TrajectoryLog};
 /// A task may be visited this many times (times the number of tasks) before the walker
 /// decides the mission graph loops.
 const MAX_VISITS_PER_TASK: usize = 4;
+
+/// What every autonomy flying one instance shares.
+pub(crate) struct Trial<'a> {
+    pub scenario: &'a Scenario,
+    pub settings: FlightSettings,
+    /// Fast mode: the scenario's `[fast]` planner overrides apply.
+    pub fast: bool,
+    pub instance: &'a Instance,
+    /// The true obstacles (built once for the world and the metrics).
+    pub truth: &'a RunContext,
+}
 
 /// What the walker leaves for metric extraction: the whole log, and whether the mission
 /// flow reached its end.
@@ -57,15 +69,13 @@ pub(crate) struct Flown {
 /// The setup's errors (grids, world, planner); a task's failure is recorded in `result`
 /// and ends the walk.
 pub(crate) fn fly(
-    scenario: &Scenario,
-    settings: FlightSettings,
-    fast: bool,
-    instance: &Instance,
+    trial: &Trial<'_>,
     index: usize,
     autonomy: &AutonomySpec,
     result: &mut RunResult,
 ) -> Result<Flown, PerformError> {
-    let mut flyer = Flyer::new(scenario, settings, fast, instance, index, autonomy)?;
+    let (scenario, instance) = (trial.scenario, trial.instance);
+    let mut flyer = Flyer::new(trial, index, autonomy)?;
     if let Some(p) = &flyer.planner {
         result.planner_params = crate::result::json_params(&p.params);
     }

@@ -1,9 +1,10 @@
 //! What an autonomy flies with: the planning grids, the simulated world, the guidance and
 //! simulation settings, and its planner.
 
+use super::Trial;
 use crate::PerformError;
 use crate::derive_seed;
-use crate::instance::{FlightSettings, Instance};
+use crate::instance::FlightSettings;
 use crate::scenario::{AutonomySpec, Guidance as AutonomyGuidance, Scenario};
 use grid::{Obstacle, OccupancyGrid, Real};
 use planners::registry::{self, BoxedPlanner};
@@ -67,36 +68,31 @@ pub(crate) struct Flyer<'a> {
 }
 
 impl<'a> Flyer<'a> {
-    /// The context for `autonomy` (index `index`) flying `instance`.
+    /// The context for `autonomy` (index `index`) flying the trial's instance, in a world
+    /// of its true obstacles.
     ///
     /// # Errors
     /// [`PerformError::Grid`] when the obstacles cannot be rasterised;
     /// [`PerformError::Simulation`] for a world the simulator rejects;
     /// [`PerformError::Registry`] for an unknown planner.
     pub fn new(
-        scenario: &'a Scenario,
-        settings: FlightSettings,
-        fast: bool,
-        instance: &Instance,
+        trial: &Trial<'a>,
         index: usize,
         autonomy: &'a AutonomySpec,
     ) -> Result<Flyer<'a>, PerformError> {
+        let Trial {
+            scenario,
+            settings,
+            fast,
+            instance,
+            truth,
+        } = *trial;
         let map = scenario
             .map
             .as_ref()
             .expect("cannot fail: only simulated scenarios are flown");
         let grids = planning_grids(map, &instance.known)?;
-        let mut known: Vec<Obstacle> = map.obstacles().to_vec();
-        known.extend(instance.known.iter().cloned());
-        let mut world = World::from_obstacles(&known, &instance.unknown).map_err(|source| {
-            PerformError::Simulation {
-                context: format!(
-                    "the world of {} obstacles",
-                    known.len() + instance.unknown.len()
-                ),
-                source,
-            }
-        })?;
+        let mut world = World::from_set(truth.obstacles.clone(), truth.known);
         if let Some(c) = instance.current {
             world = world
                 .with_current(vehicle_sim::Current::Uniform {

@@ -21,11 +21,14 @@ use std::collections::BTreeMap;
 pub type MeasuredMetrics = BTreeMap<Metric, MetricValue>;
 
 /// What every window of a run shares: the true obstacles and the position uncertainty.
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 pub struct RunContext {
-    /// The true obstacles (map, known and unknown), for the closest point of approach;
-    /// `None` when there are none.
-    pub obstacles: Option<ObstacleSet>,
+    /// Every true obstacle, built once: the map's, then the scenario's known ones, then the
+    /// unknown ones. The simulated world holds the same set, and the closest point of
+    /// approach is measured against it.
+    pub obstacles: ObstacleSet,
+    /// How many of `obstacles` (the first ones) are in the a-priori map.
+    pub known: usize,
     /// Position uncertainty per sample, m (eq 7.2).
     pub position_uncertainty: Real,
 }
@@ -36,14 +39,15 @@ impl RunContext {
     /// # Errors
     /// [`PerformError::Grid`] for an obstacle parry rejects.
     pub fn new(scenario: &Scenario, instance: &Instance) -> Result<RunContext, PerformError> {
-        let shapes = ObstacleSet::new(instance.true_obstacles(scenario)).map_err(|source| {
-            PerformError::Grid {
-                context: "the true obstacles".into(),
-                source,
-            }
+        let truth = instance.true_obstacles(scenario);
+        let known = truth.len() - instance.unknown.len();
+        let obstacles = ObstacleSet::new(truth).map_err(|source| PerformError::Grid {
+            context: "the true obstacles".into(),
+            source,
         })?;
         Ok(RunContext {
-            obstacles: (!shapes.is_empty()).then_some(shapes),
+            obstacles,
+            known,
             position_uncertainty: scenario.vehicle.position_uncertainty,
         })
     }
@@ -143,9 +147,7 @@ impl<'a> Extraction<'a> {
         if let Some(v) = mean_speed(track) {
             num(Metric::MeanSpeed, v);
         }
-        if let Some(obs) = &self.run.obstacles
-            && let Some(c) = closest_point_of_approach(track, obs)
-        {
+        if let Some(c) = closest_point_of_approach(track, &self.run.obstacles) {
             num(Metric::Cpa, c.distance);
             num(Metric::CpaTime, c.time - track.start_time());
         }
