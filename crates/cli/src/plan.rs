@@ -5,9 +5,10 @@
 //! - `.toml`: a map TOML (`grid::map`): shapes, buffer, vehicle radius, start and goal in
 //!   metres, and per-planner parameters in `[planners.NAME]` (`--param` overrides them).
 //!   Sampling planners and Theta*'s `line_of_sight=exact` get the exact shape checker.
-//!   When the map has a buffer, `hybrid` plans A* on the buffered grid but repels from,
-//!   and checks its descent against, the obstacles grown by the vehicle radius alone, as
-//!   `perform-cli run` does (`planners::hybrid::Hybrid::plan_with_footprint`).
+//!   When the map has a buffer, the problem also carries the footprint grid (the
+//!   obstacles grown by the vehicle radius alone, `planners::Problem::footprint`), as in
+//!   `perform-cli run`: `hybrid` plans A* on the buffered grid but repels from, and checks
+//!   its descent against, the footprint grid.
 //! - `.map`: a Moving AI grid (1 m cells, south-west corner at the origin). `--start X,Y`
 //!   and `--goal X,Y` are **Moving AI cell coordinates**: `x` counts columns from the left,
 //!   `y` counts rows *down from the top*, as in `.map.scen` files. The plan's waypoints are
@@ -19,10 +20,9 @@ use crate::exit::{Failure, Outcome, bad_input, evaluation};
 use anyhow::{Context, anyhow};
 use clap::Args;
 use grid::svg::{PathStyle, SvgMap};
-use grid::{CellState, CollisionChecker, Map, OccupancyGrid, Point, ShapeChecker, movingai, ros};
-use planners::hybrid::{Hybrid, HybridParams};
+use grid::{Map, Point, ShapeChecker, movingai, ros};
 use planners::path::PathMetrics;
-use planners::{Plan, PlanError, Problem, registry};
+use planners::{Plan, PlanError, Problem, Trace, registry};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -169,65 +169,6 @@ fn parameters(map: &Map, planner: &str, args: &[String]) -> anyhow::Result<Vec<(
     Ok(merged.into_iter().collect())
 }
 
-/// Planners whose `record_explored` is switched on for `--svg` (trees, roadmaps, fields).
-const DRAWS_EXPLORED: &[&str] = &[
-    "rrt",
-    "rrt-star",
-    "rrt-connect",
-    "prm",
-    "prm-star",
-    "pfm",
-    "hybrid",
-];
-
-/// Planners whose recorded segments are a vector field, drawn as arrows.
-const FIELD_PLANNERS: &[&str] = &["pfm", "hybrid"];
-
-/// What the hybrid planner repels from on a map with a buffer: the obstacles grown by the
-/// vehicle radius alone, as a grid (the repulsion) and as an exact checker (the descent).
-pub(crate) struct HybridFootprint {
-    hybrid: Hybrid,
-    grid: OccupancyGrid,
-    checker: ShapeChecker,
-}
-
-impl HybridFootprint {
-    /// Plans `problem`, repelling from and checking against the footprint.
-    pub(crate) fn plan(&self, problem: &Problem<'_>) -> Result<Plan, PlanError> {
-        let problem = Problem {
-            checker: Some(&self.checker),
-            ..*problem
-        };
-        self.hybrid.plan_with_footprint(&problem, &self.grid)
-    }
-}
-
-/// The footprint for `--planner hybrid` on a shape map with a buffer; `None` otherwise
-/// (without a buffer the planning grid is the footprint).
-pub(crate) fn hybrid_footprint(
-    map: &Map,
-    planner: &str,
-    pairs: &[(&str, &str)],
-) -> anyhow::Result<Option<HybridFootprint>> {
-    if planner != "hybrid" || map.is_raster() || map.buffer() <= 0.0 {
-        return Ok(None);
-    }
-    let table = registry::entry(planner)?.table(pairs)?;
-    let params: HybridParams = toml::Value::Table(table).try_into()?;
-    let mut grid = OccupancyGrid::new(*map.geometry(), CellState::Free)?;
-    grid.rasterise(map.obstacles(), map.vehicle_radius())?;
-    let checker = ShapeChecker::new(
-        map.obstacles(),
-        map.vehicle_radius(),
-        map.geometry().bounds(),
-    )?;
-    Ok(Some(HybridFootprint {
-        hybrid: Hybrid::new(params)?,
-        grid,
-        checker,
-    }))
-}
-
 /// Exit code 1 for a search that ran and failed, 2 for input the planner rejects.
 fn plan_failure(e: PlanError) -> Failure {
     match e {
@@ -250,25 +191,31 @@ pub fn run(args: PlanArgs) -> Outcome {
         params.retain(|(k, _)| k != "seed");
         params.push(("seed".into(), seed.to_string()));
     }
-    // Trees, roadmaps and fields are recorded only when they will be drawn.
-    if args.svg.is_some()
-        && DRAWS_EXPLORED.contains(&args.planner.as_str())
-        && !params.iter().any(|(k, _)| k == "record_explored")
-    {
-        params.push(("record_explored".into(), "true".into()));
-    }
     let pairs: Vec<(&str, &str)> = params
         .iter()
         .map(|(k, v)| (k.as_str(), v.as_str()))
         .collect();
     let planner = registry::build(&args.planner, &pairs).map_err(bad_input)?;
-    let footprint = hybrid_footprint(map, &args.planner, &pairs).map_err(bad_input)?;
-    let mut problem = Problem::new(map.grid(), start, goal);
-    problem.goal_tolerance = args.goal_tolerance;
-    problem.checker = loaded.checker.as_ref().map(|c| c as &dyn CollisionChecker);
-    let planned = match &footprint {
-        Some(f) => f.plan(&problem),
-        None => planner.plan(&problem),
+    // What the hull itself may not touch, for planners that measure clearance (the hybrid).
+    let footprint = if map.buffer() > 0.0 {
+        Some(map.footprint_grid().map_err(bad_input)?)
+    } else {
+        None
+    };
+    let mut problem =
+        Problem::new(map.grid(), start, goal).with_goal_tolerance(args.goal_tolerance);
+    if let Some(checker) = &loaded.checker {
+        problem = problem.with_checker(checker);
+    }
+    if let Some(footprint) = &footprint {
+        problem = problem.with_footprint(footprint);
+    }
+    // Trees, roadmaps and fields are recorded only when they will be drawn (and not when
+    // the parameters say otherwise).
+    let planned = if args.svg.is_some() && !params.iter().any(|(k, _)| k == "record_explored") {
+        planner.plan_traced(&problem)
+    } else {
+        planner.plan(&problem)
     };
     let plan = planned.map_err(|e| {
         let mut failure = plan_failure(e);
@@ -287,40 +234,7 @@ pub fn run(args: PlanArgs) -> Outcome {
     let time_ms = plan.stats.wall_time.as_secs_f64() * 1e3;
 
     if let Some(path) = &args.svg {
-        let mut drawing = SvgMap::new(map.geometry()).map(map);
-        match &plan.explored {
-            // pfm and hybrid record their field: one segment per cell along the force.
-            Some(segments) if FIELD_PLANNERS.contains(&args.planner.as_str()) => {
-                let g = map.geometry();
-                let stride = (g.width().max(g.height()) as usize).div_ceil(50).max(1);
-                let arrows: Vec<(Point, grid::Vector)> = segments
-                    .iter()
-                    .filter(|[a, _]| {
-                        g.world_to_cell(*a).is_some_and(|c| {
-                            (c.x as usize).is_multiple_of(stride)
-                                && (c.y as usize).is_multiple_of(stride)
-                        })
-                    })
-                    .map(|[a, b]| (*a, b - a))
-                    .collect();
-                let length = 0.8 * stride as f64 * g.resolution();
-                drawing = drawing.arrows(&arrows, length, "#7a9cc6");
-            }
-            Some(edges) => drawing = drawing.edges(edges, "#bbbbbb"),
-            None => {}
-        }
-        drawing
-            .path(&plan.waypoints, &PathStyle::labelled(planner.name()))
-            .start(start)
-            .goal(goal)
-            .title(format!(
-                "{}: {} m",
-                planner.name(),
-                format_number(plan.length, 3)
-            ))
-            .save(path)
-            .with_context(|| format!("cannot write {}", path.display()))
-            .map_err(bad_input)?;
+        draw(path, map, &plan, planner.name(), start, goal).map_err(bad_input)?;
     }
 
     if args.json {
@@ -362,6 +276,47 @@ pub fn run(args: PlanArgs) -> Outcome {
         }
     }
     Ok(())
+}
+
+/// Draws the map, the plan and its trace (a vector field as arrows, a tree or roadmap as
+/// edges) to the SVG file `path`.
+fn draw(
+    path: &Path,
+    map: &Map,
+    plan: &Plan,
+    planner: &str,
+    start: Point,
+    goal: Point,
+) -> anyhow::Result<()> {
+    let mut drawing = SvgMap::new(map.geometry()).map(map);
+    match &plan.trace {
+        // A vector field: one segment per cell along the force, drawn as arrows.
+        Some(Trace::Field(segments)) => {
+            let g = map.geometry();
+            let stride = (g.width().max(g.height()) as usize).div_ceil(50).max(1);
+            let arrows: Vec<(Point, grid::Vector)> = segments
+                .iter()
+                .filter(|[a, _]| {
+                    g.world_to_cell(*a).is_some_and(|c| {
+                        (c.x as usize).is_multiple_of(stride)
+                            && (c.y as usize).is_multiple_of(stride)
+                    })
+                })
+                .map(|[a, b]| (*a, b - a))
+                .collect();
+            let length = 0.8 * stride as f64 * g.resolution();
+            drawing = drawing.arrows(&arrows, length, "#7a9cc6");
+        }
+        Some(trace) => drawing = drawing.edges(trace.segments(), "#bbbbbb"),
+        None => {}
+    }
+    drawing
+        .path(&plan.waypoints, &PathStyle::labelled(planner))
+        .start(start)
+        .goal(goal)
+        .title(format!("{planner}: {} m", format_number(plan.length, 3)))
+        .save(path)
+        .with_context(|| format!("cannot write {}", path.display()))
 }
 
 fn format_number(v: f64, decimals: usize) -> String {

@@ -342,3 +342,64 @@ fn hybrid_repels_from_the_footprint_not_the_buffer() {
     );
     assert!(near_cli > 0.0);
 }
+
+/// Issue 11: every planner is called the same way. On a buffered shape map the CLI's
+/// hybrid is the library's `Planner::plan` on a `Problem` carrying the map's footprint grid,
+/// which is how `perform-cli run` plans a leg (no exact checker there: the footprint grid
+/// decides the descent, so the checker the CLI passes makes no difference).
+#[test]
+fn hybrid_is_the_registry_planner_on_a_problem_with_the_footprint_grid() {
+    for rel in [
+        "fixtures/ch3-u-shape/map.toml",
+        "fixtures/maps/ch2-u-shape.toml",
+    ] {
+        let path = repo(rel);
+        let map = Map::load(&path).unwrap();
+        assert!(map.buffer() > 0.0, "{rel}");
+        let cli = waypoints(&json(&plan(&[
+            path.to_str().unwrap(),
+            "--planner",
+            "hybrid",
+            "--json",
+        ])));
+        let params: Vec<(&str, &str)> = map
+            .planner_params("hybrid")
+            .map(|t| t.iter().map(|(k, v)| (k.as_str(), v.as_str())).collect())
+            .unwrap_or_default();
+        let footprint = map.footprint_grid().unwrap();
+        let problem = planners::Problem::new(map.grid(), map.start().unwrap(), map.goal().unwrap())
+            .with_footprint(&footprint);
+        let library = planners::registry::build("hybrid", &params)
+            .unwrap()
+            .plan(&problem)
+            .unwrap();
+        assert_eq!(cli, library.waypoints, "{rel}");
+    }
+}
+
+/// `--svg` draws what the planner traces, whatever its name: a vector field as arrows
+/// (`#7a9cc6`), a tree as edges (`#bbbbbb`), nothing more for a graph search.
+#[test]
+fn svg_draws_the_planners_trace() {
+    let dir = temp_dir();
+    let map = repo("fixtures/ch3-u-shape/map.toml");
+    for (planner, arrows, edges) in [
+        ("hybrid", true, false),
+        ("rrt", false, true),
+        ("astar", false, false),
+    ] {
+        let out = dir.join(format!("{planner}.svg"));
+        let o = plan(&[
+            map.to_str().unwrap(),
+            "--planner",
+            planner,
+            "--svg",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{planner}: {}", stderr(&o));
+        let svg = std::fs::read_to_string(&out).unwrap();
+        assert_eq!(svg.contains("#7a9cc6"), arrows, "{planner}");
+        assert_eq!(svg.contains("#bbbbbb"), edges, "{planner}");
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
