@@ -278,9 +278,17 @@ fn run_case(
 ) -> anyhow::Result<Vec<Run>> {
     let entry = registry::entry(name)?;
     let seeded = entry.defaults().contains_key("seed");
+    // As `perform-cli plan` and `run`: on a buffered shape map the hybrid repels from the
+    // obstacles grown by the vehicle radius alone (`Problem::footprint`).
+    let footprint = if !m.map.is_raster() && m.map.buffer() > 0.0 {
+        Some(m.map.footprint_grid()?)
+    } else {
+        None
+    };
     let mut problem = Problem::new(m.map.grid(), m.start, m.goal);
     problem.goal_tolerance = goal_tolerance;
     problem.checker = m.checker.as_ref().map(|c| c as &dyn CollisionChecker);
+    problem.footprint = footprint.as_ref();
     let mut runs = Vec::new();
     for seed in seeds {
         let mut p = params.clone();
@@ -291,14 +299,7 @@ fn run_case(
         let planner = entry
             .build(&pairs)
             .with_context(|| format!("planner {name} on map {}", m.name))?;
-        // As `perform-cli plan` and `run`: on a buffered shape map the hybrid repels from
-        // the obstacles grown by the vehicle radius alone.
-        let footprint = crate::plan::hybrid_footprint(&m.map, name, &pairs)?;
-        let planned = match &footprint {
-            Some(f) => f.plan(&problem),
-            None => planner.plan(&problem),
-        };
-        let run = match planned {
+        let run = match planner.plan(&problem) {
             Ok(plan) => Run {
                 seed,
                 length: Some(plan.length),
