@@ -24,7 +24,8 @@ pub struct Problem<'a> {
     /// buffer ([`grid::Map::footprint_grid`]), on `grid`'s geometry: where the hull itself
     /// may not go. Planners that measure clearance use it: the hybrid PFM/A*
     /// ([`crate::hybrid::Hybrid`]) repels from it (eq 3.6's `d_o`) and checks its descent
-    /// against it. `None` (the default) means the planning grid; other planners ignore it.
+    /// against it, in preference to `checker`, while its A* plans on `grid`. `None` (the
+    /// default) means the planning grid; other planners ignore it.
     pub footprint: Option<&'a OccupancyGrid>,
 }
 
