@@ -128,6 +128,16 @@ pub enum PerformError {
         #[source]
         source: Box<PerformError>,
     },
+    /// A vehicle-sim CSV log could not be read: the file is missing, a row has a NaN or a
+    /// value that is not a number, time runs backwards. The source names the line and column.
+    #[error("{}", path.display())]
+    Log {
+        /// The log file.
+        path: PathBuf,
+        /// vehicle-sim's error.
+        #[source]
+        source: vehicle_sim::LogError,
+    },
     /// A task of a run failed; the source says how.
     #[error("task {task:?}")]
     Task {

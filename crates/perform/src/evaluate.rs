@@ -239,16 +239,20 @@ fn fuzzy_score<'m>(
             crisp: x,
         });
     }
-    let eval = system
-        .evaluate_detailed(&crisp)
-        .map_err(|e| PerformError::Fuzzy {
-            system: system.name().to_string(),
-            reason: e.to_string(),
+    let context = || format!("fuzzy system {:?} (item {:?})", system.name(), item.name);
+    let eval =
+        system
+            .evaluate_detailed(&crisp)
+            .map_err(|source| PerformError::FuzzyEvaluation {
+                context: context(),
+                source,
+            })?;
+    let c = eval
+        .output_at(output)
+        .map_err(|source| PerformError::FuzzyEvaluation {
+            context: context(),
+            source,
         })?;
-    let c = eval.output_at(output).map_err(|e| PerformError::Fuzzy {
-        system: system.name().to_string(),
-        reason: format!("{e} (item {:?})", item.name),
-    })?;
     Ok(ItemScore {
         name: item.name.clone(),
         weight: item.weight,

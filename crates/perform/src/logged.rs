@@ -44,8 +44,9 @@ impl LogScore {
 /// Reads a logged run: a MOOS-IvP `.alog` (by extension) or a vehicle-sim CSV log.
 ///
 /// # Errors
-/// [`PerformError::Io`], [`PerformError::Alog`] or [`PerformError::Csv`] naming the line and
-/// column; [`PerformError::InvalidTrack`].
+/// [`PerformError::Alog`] or [`PerformError::Log`] (the log's own error: which line, which
+/// column, NaN or time running backwards) or [`PerformError::Csv`] for a log without rows;
+/// [`PerformError::InvalidTrack`].
 pub fn read_track(
     path: &Path,
     alog: &crate::alog::AlogTrackOptions,
@@ -56,30 +57,9 @@ pub fn read_track(
     if is_alog {
         return crate::alog::Alog::read(path)?.track(alog);
     }
-    let log = TrajectoryLog::read_csv_file(path).map_err(|e| {
-        use vehicle_sim::LogError as L;
-        let line = match &e {
-            L::Csv { line, .. }
-            | L::MissingValue { line, .. }
-            | L::NotNumeric { line, .. }
-            | L::NanValue { line, .. }
-            | L::InfiniteValue { line, .. }
-            | L::NonMonotonicTime { line, .. }
-            | L::BadFlag { line, .. }
-            | L::BadEvents { line, .. } => *line as usize,
-            L::Io { .. } => {
-                return PerformError::Io {
-                    path: path.to_path_buf(),
-                    source: std::io::Error::other(crate::error::chain(&e)),
-                };
-            }
-            _ => 0,
-        };
-        PerformError::Csv {
-            source_name: path.display().to_string(),
-            line,
-            reason: crate::error::chain(&e),
-        }
+    let log = TrajectoryLog::read_csv_file(path).map_err(|source| PerformError::Log {
+        path: path.to_path_buf(),
+        source,
     })?;
     if log.records.is_empty() {
         return Err(PerformError::Csv {

@@ -253,9 +253,9 @@ fn surface_figure(
     let out_var = &system.outputs()[output];
     let surface = system
         .surface(out_var.name(), xv.name(), yv.name(), steps, None)
-        .map_err(|e| PerformError::Fuzzy {
-            system: system.name().to_string(),
-            reason: e.to_string(),
+        .map_err(|source| PerformError::FuzzyEvaluation {
+            context: format!("the surface of fuzzy system {:?}", system.name()),
+            source,
         })?;
     let [olo, ohi] = out_var.domain();
     let mut chart = Chart::new(
