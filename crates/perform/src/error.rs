@@ -185,6 +185,31 @@ pub enum PerformError {
         /// What went wrong.
         reason: String,
     },
+    /// A planner could not be built from its name and parameters: an unknown planner, an
+    /// unknown parameter, a value of the wrong type or out of range. The source lists the
+    /// names that exist; fix the name or the value.
+    #[error("{context}")]
+    Registry {
+        /// Which planner, where, e.g. `planner rrt on map "u-shape" in study.toml`.
+        context: String,
+        /// The registry's error.
+        #[source]
+        source: planners::registry::RegistryError,
+    },
+    /// A planner study file (`perform::study`) with a syntax error, a wrong type, an
+    /// unknown key, or a value that fails validation. `line` and `column` are 1-based; 0
+    /// when the location is unknown.
+    #[error("{}: {message}", worded_location(.path, *.line, *.column))]
+    Study {
+        /// The study file.
+        path: PathBuf,
+        /// 1-based line (0 if unknown).
+        line: usize,
+        /// 1-based column (0 if unknown).
+        column: usize,
+        /// What is wrong, and what was expected.
+        message: String,
+    },
     /// A file could not be read or written. Check the path and its permissions.
     #[error("cannot access {path:?}")]
     Io {
@@ -209,5 +234,13 @@ fn location(path: &std::path::Path, line: usize, column: usize) -> String {
         (0, _) => path.display().to_string(),
         (l, 0) => format!("{}:{l}", path.display()),
         (l, c) => format!("{}:{l}:{c}", path.display()),
+    }
+}
+
+fn worded_location(path: &std::path::Path, line: usize, column: usize) -> String {
+    match (line, column) {
+        (0, _) => path.display().to_string(),
+        (l, 0) => format!("{}, line {l}", path.display()),
+        (l, c) => format!("{}, line {l}, column {c}", path.display()),
     }
 }

@@ -17,6 +17,10 @@
 //! - [`Track`] - a trajectory from a simulation, a vehicle-sim CSV log or a MOOS-IvP `.alog`
 //!   ([`alog::Alog`]), from which [`metrics`] extracts the performance parameters;
 //!   [`score_track`] scores a logged run as a scenario task.
+//! - [`study::Study`] - a planner study (`perform-cli compare`): every planner of a study
+//!   TOML ([`study::StudySpec`]) on every map over seeds, and parameter sweeps; returns
+//!   [`study::StudyResults`], one [`study::RunRecord`] per run, rendered as tables, CSV and
+//!   SVG charts.
 //! - [`Score`] and [`ScoreNode`] - scores with their `[lower, upper]` interval, rolled up a tree
 //!   of weighted means (eqs 6.9-6.10, 8.9-8.12) by [`ScoreNode::roll_up`]; [`evaluate`] scores
 //!   items through their it2fuzzy systems.
@@ -85,6 +89,7 @@
 //!   (numbers, outcomes, linguistic terms).
 //! - Weighted-mean roll-up carrying the uncertainty interval, with weight warnings as data.
 //! - `report.json`, trajectory and score CSVs, SVG figures.
+//! - Planner studies over seeds and parameter sweeps, as tables, CSV and SVG charts.
 #![deny(missing_docs)]
 
 pub mod alog;
@@ -100,6 +105,7 @@ pub mod run;
 pub mod scenario;
 mod score;
 mod sha256;
+pub mod study;
 mod track;
 
 pub use error::PerformError;
