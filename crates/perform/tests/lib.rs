@@ -7,6 +7,7 @@ mod param;
 mod run;
 mod scenario;
 mod score;
+mod study;
 
 /// Path of a file under the repository's `fixtures/`.
 pub fn fixture(rel: &str) -> std::path::PathBuf {
