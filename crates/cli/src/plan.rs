@@ -5,10 +5,10 @@
 //! - `.toml`: a map TOML (`grid::map`): shapes, buffer, vehicle radius, start and goal in
 //!   metres, and per-planner parameters in `[planners.NAME]` (`--param` overrides them).
 //!   Sampling planners and Theta*'s `line_of_sight=exact` get the exact shape checker.
-//!   When the map has a buffer, the problem also carries the footprint grid (the
-//!   obstacles grown by the vehicle radius alone, `planners::Problem::footprint`), as in
-//!   `perform-cli run`: `hybrid` plans A* on the buffered grid but repels from, and checks
-//!   its descent against, the footprint grid.
+//!   Every problem also carries the map's footprint grid (the obstacles grown by the
+//!   vehicle radius alone, `planners::Problem::footprint`), as each leg of `perform-cli run`
+//!   does: `hybrid` plans A* on the buffered grid but repels from, and checks its descent
+//!   against, the footprint grid.
 //! - `.map`: a Moving AI grid (1 m cells, south-west corner at the origin). `--start X,Y`
 //!   and `--goal X,Y` are **Moving AI cell coordinates**: `x` counts columns from the left,
 //!   `y` counts rows *down from the top*, as in `.map.scen` files. The plan's waypoints are
@@ -196,20 +196,15 @@ pub fn run(args: PlanArgs) -> Outcome {
         .map(|(k, v)| (k.as_str(), v.as_str()))
         .collect();
     let planner = registry::build(&args.planner, &pairs).map_err(bad_input)?;
-    // What the hull itself may not touch, for planners that measure clearance (the hybrid).
-    let footprint = if map.buffer() > 0.0 {
-        Some(map.footprint_grid().map_err(bad_input)?)
-    } else {
-        None
-    };
+    // What the hull itself may not touch, for planners that measure clearance (the
+    // hybrid), as every run leg has it.
+    let footprint = map.footprint_grid().map_err(bad_input)?;
     let mut problem =
         Problem::new(map.grid(), start, goal).with_goal_tolerance(args.goal_tolerance);
     if let Some(checker) = &loaded.checker {
         problem = problem.with_checker(checker);
     }
-    if let Some(footprint) = &footprint {
-        problem = problem.with_footprint(footprint);
-    }
+    problem = problem.with_footprint(&footprint);
     // Trees, roadmaps and fields are recorded only when they will be drawn (and not when
     // the parameters say otherwise).
     let planned = if args.svg.is_some() && !params.iter().any(|(k, _)| k == "record_explored") {

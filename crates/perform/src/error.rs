@@ -221,6 +221,20 @@ pub enum PerformError {
         /// What went wrong.
         reason: String,
     },
+    /// A planner study file (`perform::study`) with a syntax error, a wrong type, an
+    /// unknown key, or a value that fails validation. `line` and `column` are 1-based; 0
+    /// when the location is unknown.
+    #[error("{}: {message}", worded_location(.path, *.line, *.column))]
+    Study {
+        /// The study file.
+        path: PathBuf,
+        /// 1-based line (0 if unknown).
+        line: usize,
+        /// 1-based column (0 if unknown).
+        column: usize,
+        /// What is wrong, and what was expected.
+        message: String,
+    },
     /// A file could not be read or written. Check the path and its permissions.
     #[error("cannot access {path:?}")]
     Io {
@@ -277,4 +291,12 @@ pub(crate) fn chain(e: &dyn std::error::Error) -> String {
         cur = c.source();
     }
     s
+}
+
+fn worded_location(path: &std::path::Path, line: usize, column: usize) -> String {
+    match (line, column) {
+        (0, _) => path.display().to_string(),
+        (l, 0) => format!("{}, line {l}", path.display()),
+        (l, c) => format!("{}, line {l}, column {c}", path.display()),
+    }
 }

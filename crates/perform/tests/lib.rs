@@ -8,6 +8,7 @@ mod report_schema;
 mod run;
 mod scenario;
 mod score;
+mod study;
 
 /// Path of a file under the repository's `fixtures/`.
 pub fn fixture(rel: &str) -> std::path::PathBuf {
