@@ -220,27 +220,14 @@ impl Mf {
     }
 
     /// Checks the parameters; returns a lowercase reason quoting the bad value.
+    ///
+    /// Per shape, the parameters are checked for finiteness (in declaration order), then
+    /// the height, then the shape's own constraints; the first problem is returned.
     pub fn validate(&self) -> Result<(), String> {
-        let finite = |name: &str, v: f64| {
-            if v.is_finite() {
-                Ok(())
-            } else {
-                Err(format!("{name} must be finite, got {v}"))
-            }
-        };
-        let height_ok = |h: f64| {
-            if h > 0.0 && h <= 1.0 {
-                Ok(())
-            } else {
-                Err(format!("height must be in (0, 1], got {h}"))
-            }
-        };
         match *self {
             Mf::Triangle { a, b, c, height } => {
-                for (n, v) in [("a", a), ("b", b), ("c", c)] {
-                    finite(n, v)?;
-                }
-                height_ok(height)?;
+                finite(&[("a", a), ("b", b), ("c", c)])?;
+                height_in_range(height)?;
                 if !(a <= b && b <= c) {
                     return Err(format!("triangle needs a <= b <= c, got [{a}, {b}, {c}]"));
                 }
@@ -249,10 +236,8 @@ impl Mf {
                 }
             }
             Mf::Trapezoid { a, b, c, d, height } => {
-                for (n, v) in [("a", a), ("b", b), ("c", c), ("d", d)] {
-                    finite(n, v)?;
-                }
-                height_ok(height)?;
+                finite(&[("a", a), ("b", b), ("c", c), ("d", d)])?;
+                height_in_range(height)?;
                 if !(a <= b && b <= c && c <= d) {
                     return Err(format!(
                         "trapezoid needs a <= b <= c <= d, got [{a}, {b}, {c}, {d}]"
@@ -269,9 +254,8 @@ impl Mf {
                 sigma,
                 height,
             } => {
-                finite("mean", mean)?;
-                finite("sigma", sigma)?;
-                height_ok(height)?;
+                finite(&[("mean", mean), ("sigma", sigma)])?;
+                height_in_range(height)?;
                 if sigma <= 0.0 {
                     return Err(format!("gaussian sigma must be > 0, got {sigma}"));
                 }
@@ -283,19 +267,15 @@ impl Mf {
                 s2,
                 height,
             } => {
-                for (n, v) in [("m1", m1), ("s1", s1), ("m2", m2), ("s2", s2)] {
-                    finite(n, v)?;
-                }
-                height_ok(height)?;
+                finite(&[("m1", m1), ("s1", s1), ("m2", m2), ("s2", s2)])?;
+                height_in_range(height)?;
                 if s1 <= 0.0 || s2 <= 0.0 {
                     return Err(format!("gaussian2 sigmas must be > 0, got {s1} and {s2}"));
                 }
             }
             Mf::Bell { a, b, c, height } => {
-                for (n, v) in [("a", a), ("b", b), ("c", c)] {
-                    finite(n, v)?;
-                }
-                height_ok(height)?;
+                finite(&[("a", a), ("b", b), ("c", c)])?;
+                height_in_range(height)?;
                 if a == 0.0 {
                     return Err("bell width a must be non-zero, got 0".to_string());
                 }
@@ -304,44 +284,16 @@ impl Mf {
                 }
             }
             Mf::Sigmoid { a, c, height } => {
-                finite("a", a)?;
-                finite("c", c)?;
-                height_ok(height)?;
+                finite(&[("a", a), ("c", c)])?;
+                height_in_range(height)?;
                 if a == 0.0 {
                     return Err("sigmoid slope a must be non-zero, got 0".to_string());
                 }
             }
-            Mf::Piecewise { ref points } => {
-                if points.len() < 2 {
-                    return Err(format!(
-                        "piecewise needs at least 2 points, got {}",
-                        points.len()
-                    ));
-                }
-                for &(x, mu) in points {
-                    finite("x", x)?;
-                    if !(0.0..=1.0).contains(&mu) {
-                        return Err(format!(
-                            "piecewise mu must be in [0, 1], got {mu} at x = {x}"
-                        ));
-                    }
-                }
-                for w in points.windows(2) {
-                    if w[1].0 < w[0].0 {
-                        return Err(format!(
-                            "piecewise x must be non-decreasing, got {} after {}",
-                            w[1].0, w[0].0
-                        ));
-                    }
-                }
-                if points.iter().all(|p| p.1 == 0.0) {
-                    return Err("piecewise is zero everywhere".to_string());
-                }
-            }
+            Mf::Piecewise { ref points } => validate_piecewise(points)?,
             Mf::Crisp { lo, hi, height } => {
-                finite("lo", lo)?;
-                finite("hi", hi)?;
-                height_ok(height)?;
+                finite(&[("lo", lo), ("hi", hi)])?;
+                height_in_range(height)?;
                 if lo > hi {
                     return Err(format!("crisp interval needs lo <= hi, got [{lo}, {hi}]"));
                 }
@@ -533,6 +485,56 @@ impl Mf {
             _ => self.eval(x),
         }
     }
+}
+
+/// Each named parameter is finite; the first that is not is reported.
+fn finite(params: &[(&str, f64)]) -> Result<(), String> {
+    for &(name, v) in params {
+        if !v.is_finite() {
+            return Err(format!("{name} must be finite, got {v}"));
+        }
+    }
+    Ok(())
+}
+
+/// The peak value is in (0, 1].
+fn height_in_range(h: f64) -> Result<(), String> {
+    if h > 0.0 && h <= 1.0 {
+        Ok(())
+    } else {
+        Err(format!("height must be in (0, 1], got {h}"))
+    }
+}
+
+/// The checks of [`Mf::Piecewise`]: at least two points, each x finite and mu in [0, 1]
+/// (point by point), x non-decreasing, not zero everywhere.
+fn validate_piecewise(points: &[(f64, f64)]) -> Result<(), String> {
+    if points.len() < 2 {
+        return Err(format!(
+            "piecewise needs at least 2 points, got {}",
+            points.len()
+        ));
+    }
+    for &(x, mu) in points {
+        finite(&[("x", x)])?;
+        if !(0.0..=1.0).contains(&mu) {
+            return Err(format!(
+                "piecewise mu must be in [0, 1], got {mu} at x = {x}"
+            ));
+        }
+    }
+    for w in points.windows(2) {
+        if w[1].0 < w[0].0 {
+            return Err(format!(
+                "piecewise x must be non-decreasing, got {} after {}",
+                w[1].0, w[0].0
+            ));
+        }
+    }
+    if points.iter().all(|p| p.1 == 0.0) {
+        return Err("piecewise is zero everywhere".to_string());
+    }
+    Ok(())
 }
 
 /// Evaluates a piecewise-linear function (upper semicontinuous at jumps).
