@@ -227,7 +227,7 @@ fn simulated_case_study_1(s: &Scenario, seed: u64) -> Vec<(f64, f64, f64)> {
                 Some(MetricValue::Number(v)) => *v,
                 other => panic!("{}: {k} = {other:?}", r.autonomy),
             };
-            let score = t.score.as_ref().expect("the transit is scored").score;
+            let score = t.score.expect("the transit is scored");
             (num("total_distance"), num("cpa"), score.crisp)
         })
         .collect()

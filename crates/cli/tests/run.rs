@@ -441,3 +441,71 @@ fn a_run_that_cannot_plan_exits_1_and_still_writes_the_report() {
     assert!(report["runs"][0]["mission"].is_null());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Issue 11 (one hybrid): `plan --planner hybrid` and the hybrid leg of `run` plan the same
+/// path on a shared map. The run's first plan leaves from the map's start to the task's
+/// goal with the task's tolerance (capped at half a cell, as every leg is); `plan` gets the
+/// same goal tolerance and the map's own hybrid parameters, which the scenario repeats.
+#[test]
+fn plan_and_the_hybrid_leg_of_run_give_the_same_path() {
+    let map = repo("fixtures/ch3-u-shape/map.toml");
+    let dir = out_dir("hybrid-plan-run");
+    std::fs::create_dir_all(&dir).unwrap();
+    let scenario = dir.join("hybrid.toml");
+    std::fs::write(
+        &scenario,
+        format!(
+            r#"name = "hybrid-plan-run"
+map = {map:?}
+[sim]
+time_limit = 5.0
+[[autonomy]]
+name = "PFM/A*"
+planner = "hybrid"
+params = {{ alpha = 10.0, beta = 1000.0, k_a = 600.0, influence = 5.0 }}
+[[tasks]]
+name = "transit"
+kind = "transit"
+goal = [25.0, 55.0]
+goal_tolerance = 0.5
+score = {{ prior = 5.0 }}
+"#
+        ),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let ran = perform(&[
+        "run",
+        scenario.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--no-figures",
+    ]);
+    assert!(ran.status.success(), "{}", common::stderr(&ran));
+    let report: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let from_run = &report["runs"][0]["tasks"][0]["planned_path"];
+    let planned = perform(&[
+        "plan",
+        map.to_str().unwrap(),
+        "--planner",
+        "hybrid",
+        "--goal-tolerance",
+        "0.5",
+        "--json",
+    ]);
+    assert!(planned.status.success(), "{}", common::stderr(&planned));
+    let plan: Value = serde_json::from_str(&common::stdout(&planned)).unwrap();
+    let from_plan = &plan["waypoints"];
+    let points = |v: &Value| -> Vec<[f64; 2]> {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|p| [p[0].as_f64().unwrap(), p[1].as_f64().unwrap()])
+            .collect()
+    };
+    let (a, b) = (points(from_run), points(from_plan));
+    // The descent is long (a curve round the U), so equal paths are no accident.
+    assert!(a.len() > 100, "{} points", a.len());
+    assert_eq!(a, b);
+}
