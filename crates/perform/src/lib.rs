@@ -10,10 +10,11 @@
 //!   view of eq 4.4 and set operations to compare missions ([`mission::diff`]).
 //! - [`Param`] and [`ParamSampler`] - scenario parameters, each a value or a range, sampled
 //!   with a seed.
-//! - [`run()`] - for every instance and autonomy: plan (planners' registry), fly (vehicle-sim,
-//!   detecting unknown obstacles and replanning), follow the mission graph on run events,
-//!   extract metrics, score; returns a [`RunSet`]. [`report`] writes `report.json`, the CSVs
-//!   and the [`figures`].
+//! - [`run()`] - for every instance and autonomy: fly the mission (planners' registry,
+//!   vehicle-sim, detecting unknown obstacles and replanning, following the mission graph on
+//!   [`RunEvent`]s), extract the [`Metric`]s, score; returns a [`RunSet`], which *is* the
+//!   report: [`report`] writes it as `report.json` (with a JSON Schema generated from the
+//!   types, [`report::schema`]), the CSVs and the [`figures`].
 //! - [`Track`] - a trajectory from a simulation, a vehicle-sim CSV log or a MOOS-IvP `.alog`
 //!   ([`alog::Alog`]), from which [`metrics`] extracts the performance parameters;
 //!   [`score_track`] scores a logged run as a scenario task.
@@ -24,6 +25,26 @@
 //! - [`Score`] and [`ScoreNode`] - scores with their `[lower, upper]` interval, rolled up a tree
 //!   of weighted means (eqs 6.9-6.10, 8.9-8.12) by [`ScoreNode::roll_up`]; [`evaluate`] scores
 //!   items through their it2fuzzy systems.
+//!
+//! # Layout: the data path
+//!
+//! A scenario goes through one module per step, each depending only on the ones before:
+//!
+//! 1. [`scenario`] - the raw serde schema, the build that reports *every* problem with its
+//!    line and column, the scoring specs, and the loader that hashes the bytes it read;
+//! 2. [`instance`] - an instance: every parameter drawn and every default resolved once
+//!    (tolerances, radii, hold times, the control and log periods);
+//! 3. `fly` - the mission walker and its parts: the route planned leg by leg (every planner
+//!    through `Planner::plan`, with the map's footprint grid), the segment simulated and cut
+//!    at the first event with a transition, the replanner;
+//! 4. [`metrics`] - the [`Metric`] catalogue and [`metrics::extract`], one extraction for
+//!    simulated runs and for logged ones ([`score_track`]);
+//! 5. `scoring` - given values merged once, every item scored ([`evaluate`]), the mission
+//!    rolled up a tree built once per scenario ([`ScoreNode`]);
+//! 6. [`RunSet`] and the types under it - the report, written by [`report`].
+//!
+//! [`study`] runs planner studies on the same planners, and [`alog`] and [`Track`] read real
+//! logs.
 //!
 //! # Example
 //!
@@ -104,8 +125,8 @@ pub mod metrics;
 pub mod mission;
 mod param;
 pub mod report;
-pub mod result;
-pub mod run;
+mod result;
+mod run;
 pub mod scenario;
 mod score;
 mod scoring;
@@ -119,7 +140,10 @@ pub use logged::{LogScore, read_track, score_track};
 pub use metrics::{Metric, MetricValue};
 pub use mission::{Mission, MissionNode, Task, TaskKind, TaskSignature, Transition};
 pub use param::{Param, ParamSampler, derive_seed};
-pub use result::{ObjectiveResult, RunError, RunResult, RunSet, RunStatus, SegmentEnd, TaskResult};
+pub use result::{
+    ObjectiveResult, REPORT_SCHEMA_VERSION, RunError, RunResult, RunSet, RunStatus, ScenarioInfo,
+    SegmentEnd, TaskResult, ToolInfo,
+};
 pub use run::{RunOptions, run, track_from_log};
 pub use scenario::Scenario;
 pub use score::{

@@ -3,9 +3,9 @@
 //!
 //! # `report.json`
 //!
-//! The report is [`RunSet`] serialised: the types in [`crate::result`] are its schema, and
+//! The report is [`RunSet`] serialised: it and the types under it are its schema, and
 //! [`schema()`] generates the JSON Schema from them (committed as
-//! `crates/perform/report.schema.json`). Schema version [`REPORT_SCHEMA_VERSION`]:
+//! `crates/perform/report.schema.json`). Schema version [`crate::REPORT_SCHEMA_VERSION`]:
 //!
 //! ```json
 //! {
@@ -65,7 +65,6 @@
 
 mod schema;
 
-pub use crate::result::REPORT_SCHEMA_VERSION;
 pub use schema::schema;
 
 use crate::evaluate::ItemScore;

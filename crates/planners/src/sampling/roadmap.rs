@@ -395,14 +395,7 @@ impl Roadmap {
             closed[node as usize] = true;
             stats.expansions += 1;
             if node == g {
-                let mut path = vec![g];
-                let mut i = g;
-                while i != s {
-                    i = came[i as usize];
-                    path.push(i);
-                }
-                path.reverse();
-                return Some(path);
+                return Some(walk_back(&came, s, g));
             }
             let mut relax = |next: u32, d: Real, heap: &mut BinaryHeap<Entry>| {
                 let c = cost + d;
@@ -458,14 +451,7 @@ impl Roadmap {
             }
             stats.expansions += 1;
             if node == g {
-                let mut path = vec![g];
-                let mut i = g;
-                while i != s {
-                    i = came[i as usize];
-                    path.push(i);
-                }
-                path.reverse();
-                return Some(path);
+                return Some(walk_back(&came, s, g));
             }
             for &(j, d) in &self.adjacency[node as usize] {
                 let c = cost + d;
@@ -516,4 +502,16 @@ impl Ord for Entry {
             .then(self.g.total_cmp(&other.g))
             .then(other.order.cmp(&self.order))
     }
+}
+
+/// The node path from `s` to `g` along the `came` links of a search.
+fn walk_back(came: &[u32], s: u32, g: u32) -> Vec<u32> {
+    let mut path = vec![g];
+    let mut i = g;
+    while i != s {
+        i = came[i as usize];
+        path.push(i);
+    }
+    path.reverse();
+    path
 }
