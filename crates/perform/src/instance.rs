@@ -3,7 +3,7 @@
 //! A [`Scenario`] describes ranges and leaves values out; an [`Instance`] is what one run
 //! flies: the start state, the obstacles moved by their offsets, the current, and for each
 //! task a [`TaskPlan`] with its geometry and every tolerance, radius and hold time in force.
-//! The flight ([`crate::fly`]) and the metric extraction ([`crate::metrics::extract`])
+//! The flight (`fly`) and the metric extraction ([`crate::metrics::extract`])
 //! read these values and never apply a default of their own.
 //!
 //! Parameters are drawn in a fixed order (vehicle start, heading, battery, current,
