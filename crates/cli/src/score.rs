@@ -60,22 +60,18 @@ pub fn run(args: ScoreArgs) -> Outcome {
         other => evaluation(other),
     })?;
     if args.json {
-        let value = serde_json::json!({
-            "log": args.log.display().to_string(),
-            "scenario": { "name": scenario.name, "hash": format!("sha256:{}", scenario.hash) },
-            "task": scored.item,
-            "samples": track.len(),
-            "metrics": scored.metrics,
-            "given": scored.given,
-            "score": scored.score.score,
-            "scoring": {
-                "method": scored.score.method,
-                "inputs": scored.score.inputs,
+        let report = ScoreReport {
+            log: args.log.display().to_string(),
+            scenario: ScenarioRef {
+                name: &scenario.name,
+                hash: format!("sha256:{}", scenario.hash),
             },
-        });
+            samples: track.len(),
+            scored: &scored,
+        };
         println!(
             "{}",
-            serde_json::to_string_pretty(&value).map_err(bad_input)?
+            serde_json::to_string_pretty(&report).map_err(bad_input)?
         );
         return Ok(());
     }
@@ -100,11 +96,27 @@ pub fn run(args: ScoreArgs) -> Outcome {
         };
         println!("  {k:<28} {value}{given}");
     }
-    println!("\nscore ({})", scored.score.method);
-    for i in &scored.score.inputs {
+    println!("\nscore ({})", scored.scoring.method);
+    for i in &scored.scoring.inputs {
         println!("  {} <- {} = {}", i.input, i.metric, i.value);
     }
-    let s = scored.score.score;
+    let s = scored.score;
     println!("  {:.2} [{:.2}, {:.2}]", s.crisp, s.lower, s.upper);
     Ok(())
+}
+
+/// `score --json`: the log, the scenario, and the scored task as a report's task has it.
+#[derive(serde::Serialize)]
+struct ScoreReport<'a> {
+    log: String,
+    scenario: ScenarioRef<'a>,
+    samples: usize,
+    #[serde(flatten)]
+    scored: &'a perform::LogScore,
+}
+
+#[derive(serde::Serialize)]
+struct ScenarioRef<'a> {
+    name: &'a str,
+    hash: String,
 }

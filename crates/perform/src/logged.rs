@@ -5,21 +5,25 @@ use crate::instance::{Flight, Instance};
 use crate::metrics::extract::{Extraction, RunContext, SurveyLines, by_name, reference_path};
 use crate::scenario::{Scenario, ScoredItem};
 use crate::scoring::merge_given;
-use crate::{PerformError, Track};
+use crate::{PerformError, Score, Track};
 use std::path::Path;
 use vehicle_sim::TrajectoryLog;
 
-/// A logged run scored as one task or objective of a scenario.
+/// A logged run scored as one task or objective of a scenario; serialised, the fields a
+/// task of `report.json` has for its metrics and score (`perform-cli score --json`).
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct LogScore {
     /// The task or objective.
+    #[serde(rename = "task")]
     pub item: String,
     /// Metrics from the log (and given values on top).
     pub metrics: Metrics,
     /// Names of given metrics.
     pub given: Vec<String>,
-    /// The score.
-    pub score: ItemScore,
+    /// The score (the same as `scoring.score`).
+    pub score: Score,
+    /// How it was scored.
+    pub scoring: ItemScore,
 }
 
 impl LogScore {
@@ -31,12 +35,13 @@ impl LogScore {
         scenario: &Scenario,
     ) -> Result<Self, PerformError> {
         let (metrics, given) = merge_given(window, spec, None);
-        let score = score_item(spec, &metrics, scenario.weight_policy)?;
+        let scoring = score_item(spec, &metrics, scenario.weight_policy)?;
         Ok(Self {
             item: item.to_string(),
             metrics,
             given,
-            score,
+            score: scoring.score,
+            scoring,
         })
     }
 }
