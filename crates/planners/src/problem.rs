@@ -202,11 +202,7 @@ impl Plan {
 /// assert_eq!(l, 6.0);
 /// ```
 pub fn path_length(points: &[Point]) -> Real {
-    // Not `sum()`: an empty f64 sum is -0.0.
-    points
-        .windows(2)
-        .map(|w| (w[1] - w[0]).norm())
-        .fold(0.0, |total, l| total + l)
+    grid::polyline_length(points)
 }
 
 /// Every planner of the workspace: graph, sampling, potential field and hybrid.
