@@ -1,10 +1,5 @@
 //! The true world: obstacles as exact parry shapes (known a priori or not) and the current,
-//! with the ray casts the range sensors use.
-//!
-//! Ray casts are exact (parry's `RayCast` on each shape). A scan of many beams uses an
-//! angular broad phase: each obstacle's bounding circle subtends an interval of bearings
-//! from the sensor, and only the beams inside it are cast against that obstacle, nearest
-//! hit first kept, so a 360-beam scan costs about one cast per beam per obstacle it can see.
+//! with the ray casts the range sensors use (see [`World`]).
 
 use crate::current::Current;
 use crate::error::SimError;
@@ -40,6 +35,12 @@ pub struct RayHit {
 ///
 /// The obstacles are a [`grid::ObstacleSet`]: their parry shapes are prepared once and
 /// may be shared with other users of the same set (the closest point of approach, say).
+///
+/// Ray casts are exact (parry's `RayCast` on each shape). A scan of many beams
+/// ([`World::scan`]) uses an angular broad phase: each obstacle's bounding circle subtends
+/// an interval of bearings from the sensor, and only the beams inside it are cast against
+/// that obstacle, nearest hit first kept, so a 360-beam scan costs about one cast per beam
+/// per obstacle it can see.
 #[derive(Clone, Debug, Default)]
 pub struct World {
     obstacles: ObstacleSet,
