@@ -30,30 +30,18 @@ mod route;
 mod segment;
 mod setup;
 
-use crate::instance::{FlightSettings, Instance};
-use crate::metrics::extract::RunContext;
 use crate::result::{RunResult, SegmentEnd};
-use crate::scenario::{AutonomySpec, Scenario};
+use crate::scenario::AutonomySpec;
 use crate::{MetricValue, MissionNode, PerformError};
 pub(crate) use flow::next_for;
 use segment::Carry;
 use setup::Flyer;
+pub(crate) use setup::Trial;
 use vehicle_sim::{StartState, TrajectoryLog};
 
 /// A task may be visited this many times (times the number of tasks) before the walker
 /// decides the mission graph loops.
 const MAX_VISITS_PER_TASK: usize = 4;
-
-/// What every autonomy flying one instance shares.
-pub(crate) struct Trial<'a> {
-    pub scenario: &'a Scenario,
-    pub settings: FlightSettings,
-    /// Fast mode: the scenario's `[fast]` planner overrides apply.
-    pub fast: bool,
-    pub instance: &'a Instance,
-    /// The true obstacles (built once for the world and the metrics).
-    pub truth: &'a RunContext,
-}
 
 /// What the walker leaves for metric extraction: the whole log, and whether the mission
 /// flow reached its end.

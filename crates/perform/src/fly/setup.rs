@@ -1,14 +1,26 @@
 //! What an autonomy flies with: the planning grids, the simulated world, the guidance and
 //! simulation settings, and its planner.
 
-use super::Trial;
 use crate::PerformError;
 use crate::derive_seed;
 use crate::instance::FlightSettings;
+use crate::instance::Instance;
+use crate::metrics::extract::RunContext;
 use crate::scenario::{AutonomySpec, Guidance as AutonomyGuidance, Scenario};
 use grid::{Obstacle, OccupancyGrid, Real};
 use planners::registry::{self, BoxedPlanner};
 use vehicle_sim::{LosParams, SimConfig, StartState, World};
+
+/// What every autonomy flying one instance shares.
+pub(crate) struct Trial<'a> {
+    pub scenario: &'a Scenario,
+    pub settings: FlightSettings,
+    /// Fast mode: the scenario's `[fast]` planner overrides apply.
+    pub fast: bool,
+    pub instance: &'a Instance,
+    /// The true obstacles (built once for the world and the metrics).
+    pub truth: &'a RunContext,
+}
 
 /// The grids an autonomy plans on, updated as it detects obstacles.
 #[derive(Clone, Debug)]
