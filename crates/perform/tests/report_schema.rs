@@ -221,3 +221,27 @@ fn check_format(format: &str, v: &Value, at: &str) -> Vec<String> {
         vec![format!("{at}: {v} is not a {format}")]
     }
 }
+
+/// Output files appear complete or not at all: a failed write leaves neither the file nor
+/// its temporary behind; a good one leaves only the file.
+#[test]
+fn report_files_are_written_atomically() {
+    let dir = std::env::temp_dir().join(format!("perform-atomic-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("report.json");
+    let failed = perform::report::write_atomically(&path, |tmp| {
+        std::fs::write(tmp, "{ half")?;
+        Err(std::io::Error::other("disk full"))
+    });
+    assert!(failed.is_err());
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
+    perform::report::write_atomically(&path, |tmp| std::fs::write(tmp, "{}")).unwrap();
+    let names: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names, ["report.json"]);
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), "{}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
