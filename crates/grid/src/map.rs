@@ -208,20 +208,45 @@ impl Map {
     /// format's own parse errors.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, GridError> {
         let path = path.as_ref();
-        let ext = path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase);
-        match ext.as_deref() {
-            Some("toml") => {
-                let text = crate::movingai::read_text(path)?;
-                Self::from_toml_str(&text, &path.display().to_string())
+        MapFormat::of(path)?;
+        let bytes = std::fs::read(path).map_err(|source| GridError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_file_bytes(path, &bytes)
+    }
+
+    /// The map in `bytes`, the contents of the file at `path` (which names it in errors and
+    /// picks the format by extension, as [`Map::load`]); for a caller that has read the file
+    /// already, to hash it, say. A ROS `map.yaml` still reads the image it names, relative
+    /// to `path`'s directory.
+    ///
+    /// ```
+    /// use grid::Map;
+    /// let text = b"resolution = 1.0\nwidth = 4\nheight = 3\n";
+    /// let map = Map::from_file_bytes("m.toml".as_ref(), text)?;
+    /// assert_eq!(map.geometry().width(), 4);
+    /// # Ok::<(), grid::GridError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`Map::load`].
+    pub fn from_file_bytes(path: &Path, bytes: &[u8]) -> Result<Self, GridError> {
+        let format = MapFormat::of(path)?;
+        // Map files are ASCII or UTF-8; a stray non-UTF-8 byte is reported where it appears.
+        let text = String::from_utf8_lossy(bytes);
+        let name = path.display().to_string();
+        match format {
+            MapFormat::Toml => Self::from_toml_str(&text, &name),
+            MapFormat::MovingAi => {
+                let grid = crate::movingai::parse_map_named(&text, &name, Point::origin(), 1.0)?;
+                Self::from_raster(grid, 0.0, 0.0)
             }
-            Some("map") => Self::from_raster(crate::movingai::load_map(path)?, 0.0, 0.0),
-            Some("yaml" | "yml") => Self::from_raster(crate::ros::load(path)?, 0.0, 0.0),
-            _ => Err(GridError::UnknownMapFormat {
-                path: path.to_path_buf(),
-            }),
+            MapFormat::Ros => {
+                let base = path.parent().unwrap_or(Path::new(""));
+                let meta = crate::ros::parse_yaml(&text, &name, base)?;
+                Self::from_raster(crate::ros::load_image(path, &meta)?, 0.0, 0.0)
+            }
         }
     }
 
@@ -722,5 +747,29 @@ impl Locator<'_> {
                 source: Box::new(source),
             })?;
         Ok(obstacle)
+    }
+}
+
+/// The map file formats, by extension.
+enum MapFormat {
+    Toml,
+    MovingAi,
+    Ros,
+}
+
+impl MapFormat {
+    fn of(path: &Path) -> Result<MapFormat, GridError> {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("toml") => Ok(MapFormat::Toml),
+            Some("map") => Ok(MapFormat::MovingAi),
+            Some("yaml" | "yml") => Ok(MapFormat::Ros),
+            _ => Err(GridError::UnknownMapFormat {
+                path: path.to_path_buf(),
+            }),
+        }
     }
 }

@@ -121,7 +121,7 @@ pub(crate) fn read_text(path: &Path) -> Result<String, GridError> {
     Ok(String::from_utf8_lossy(&bytes).into_owned())
 }
 
-fn parse_map_named(
+pub(crate) fn parse_map_named(
     text: &str,
     source_name: &str,
     origin: Point,

@@ -203,13 +203,18 @@ pub fn load_with_meta(path: impl AsRef<Path>) -> Result<(OccupancyGrid, RosMapMe
     let text = crate::movingai::read_text(path)?;
     let base = path.parent().unwrap_or(Path::new(""));
     let meta = parse_yaml(&text, &path.display().to_string(), base)?;
+    let grid = load_image(path, &meta)?;
+    Ok((grid, meta))
+}
+
+/// Reads and decodes the image the yaml at `yaml` names (`meta`, from [`parse_yaml`]).
+pub(crate) fn load_image(yaml: &Path, meta: &RosMapMeta) -> Result<OccupancyGrid, GridError> {
     let bytes = std::fs::read(&meta.image).map_err(|source| GridError::RosImageMissing {
-        yaml: path.to_path_buf(),
+        yaml: yaml.to_path_buf(),
         image: meta.image.clone(),
         source,
     })?;
-    let grid = from_image_bytes(&bytes, &meta)?;
-    Ok((grid, meta))
+    from_image_bytes(&bytes, meta)
 }
 
 /// Decodes a PNG or PNM image held in memory and converts it as `meta` says (its `image`

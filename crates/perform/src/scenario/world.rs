@@ -41,38 +41,21 @@ pub(super) fn map(cx: &mut Context<'_>, spanned: &Spanned<toml::Value>) -> Optio
     }
 }
 
-/// A map file, read once: a TOML map is parsed from the bytes read. A Moving AI `.map` or a
-/// ROS `map.yaml` (which names an image grid reads itself) is loaded by grid from its path,
-/// and the bytes read here are what the scenario hash covers, as before.
+/// A map file, read once: parsed from the bytes the scenario hash covers (a ROS
+/// `map.yaml`'s image is read by grid, and not hashed, as before).
 fn map_file(cx: &mut Context<'_>, spanned: &Spanned<toml::Value>, rel: &str) -> Option<Map> {
     let path = cx.resolve(rel);
     if !path.exists() {
         cx.at(spanned, format!("map file {} not found", path.display()));
         return None;
     }
-    let is_toml = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case("toml"));
-    let loaded = if is_toml {
-        cx.read(&path)
-            .map_err(|source| GridError::Io {
-                path: path.clone(),
-                source,
-            })
-            .and_then(|bytes| {
-                // As grid's own reader: a stray non-UTF-8 byte is reported where it appears.
-                let text = String::from_utf8_lossy(&bytes);
-                Map::from_toml_str(&text, &path.display().to_string())
-            })
-    } else {
-        Map::load(&path).and_then(|map| {
-            cx.read(&path).map(|_| map).map_err(|source| GridError::Io {
-                path: path.clone(),
-                source,
-            })
+    let loaded = cx
+        .read(&path)
+        .map_err(|source| GridError::Io {
+            path: path.clone(),
+            source,
         })
-    };
+        .and_then(|bytes| Map::from_file_bytes(&path, &bytes));
     loaded
         .map_err(|e| cx.at(spanned, format!("cannot load the map: {e}")))
         .ok()
