@@ -221,13 +221,13 @@ fn simulated_case_study_1(s: &Scenario, seed: u64) -> Vec<(f64, f64, f64)> {
     set.runs
         .iter()
         .map(|r| {
-            assert!(r.error.is_none(), "{}: {:?}", r.autonomy, r.error);
+            assert!(r.error().is_none(), "{}: {:?}", r.autonomy, r.error());
             let t = &r.tasks[0];
             let num = |k: &str| match t.metrics.get(k) {
                 Some(MetricValue::Number(v)) => *v,
                 other => panic!("{}: {k} = {other:?}", r.autonomy),
             };
-            let score = t.score.expect("the transit is scored");
+            let score = t.scored.score().expect("the transit is scored");
             (num("total_distance"), num("cpa"), score.crisp)
         })
         .collect()

@@ -60,7 +60,7 @@ pub fn run(args: RunArgs) -> Outcome {
         .runs
         .iter()
         .filter_map(|r| {
-            r.error
+            r.error()
                 .as_ref()
                 .map(|e| format!("{} (instance {}): {e}", r.autonomy, r.instance))
         })
@@ -166,8 +166,8 @@ pub fn tables(scenario: &Scenario, set: &RunSet) -> String {
         for sc in r
             .tasks
             .iter()
-            .filter_map(|t| t.scoring.as_ref())
-            .chain(r.objectives.iter().filter_map(|o| o.scoring.as_ref()))
+            .filter_map(|t| t.scored.scoring())
+            .chain(r.objectives.iter().filter_map(|o| o.scored.scoring()))
         {
             item_rows("", sc, &mut rows);
         }
@@ -186,8 +186,8 @@ pub fn tables(scenario: &Scenario, set: &RunSet) -> String {
             for sc in r
                 .tasks
                 .iter()
-                .filter_map(|t| t.scoring.as_ref())
-                .chain(r.objectives.iter().filter_map(|o| o.scoring.as_ref()))
+                .filter_map(|t| t.scored.scoring())
+                .chain(r.objectives.iter().filter_map(|o| o.scored.scoring()))
             {
                 item_rows("", sc, &mut items);
             }

@@ -100,7 +100,7 @@ pub fn run(args: ScoreArgs) -> Outcome {
     for i in &scored.scoring.inputs {
         println!("  {} <- {} = {}", i.input, i.metric, i.value);
     }
-    let s = scored.score;
+    let s = scored.score();
     println!("  {:.2} [{:.2}, {:.2}]", s.crisp, s.lower, s.upper);
     Ok(())
 }

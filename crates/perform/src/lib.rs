@@ -141,8 +141,8 @@ pub use metrics::{Metric, MetricValue};
 pub use mission::{Mission, MissionNode, Task, TaskKind, TaskSignature, Transition};
 pub use param::{Param, ParamSampler, derive_seed};
 pub use result::{
-    ObjectiveResult, REPORT_SCHEMA_VERSION, RunError, RunResult, RunSet, RunStatus, ScenarioInfo,
-    SegmentEnd, TaskResult, ToolInfo,
+    ObjectiveResult, Outcome, REPORT_SCHEMA_VERSION, RunError, RunResult, RunSet, RunStatus,
+    ScenarioInfo, Scored, SegmentEnd, TaskResult, ToolInfo,
 };
 pub use run::{RunOptions, run, track_from_log};
 pub use scenario::Scenario;

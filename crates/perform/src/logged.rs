@@ -11,19 +11,44 @@ use vehicle_sim::TrajectoryLog;
 
 /// A logged run scored as one task or objective of a scenario; serialised, the fields a
 /// task of `report.json` has for its metrics and score (`perform-cli score --json`).
-#[derive(Clone, Debug, serde::Serialize)]
+#[derive(Clone, Debug)]
 pub struct LogScore {
     /// The task or objective.
-    #[serde(rename = "task")]
     pub item: String,
     /// Metrics from the log (and given values on top).
     pub metrics: Metrics,
     /// Names of given metrics.
     pub given: Vec<String>,
-    /// The score (the same as `scoring.score`).
-    pub score: Score,
-    /// How it was scored.
+    /// How the score was reached.
     pub scoring: ItemScore,
+}
+
+impl LogScore {
+    /// The score.
+    pub fn score(&self) -> Score {
+        self.scoring.score
+    }
+}
+
+impl serde::Serialize for LogScore {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        #[derive(serde::Serialize)]
+        struct Fields<'a> {
+            task: &'a str,
+            metrics: &'a Metrics,
+            given: &'a [String],
+            score: Score,
+            scoring: &'a ItemScore,
+        }
+        Fields {
+            task: &self.item,
+            metrics: &self.metrics,
+            given: &self.given,
+            score: self.score(),
+            scoring: &self.scoring,
+        }
+        .serialize(s)
+    }
 }
 
 impl LogScore {
@@ -40,7 +65,6 @@ impl LogScore {
             item: item.to_string(),
             metrics,
             given,
-            score: scoring.score,
             scoring,
         })
     }

@@ -38,7 +38,7 @@ pub struct RunSet {
 impl RunSet {
     /// Whether every run completed its evaluation.
     pub fn all_ok(&self) -> bool {
-        self.runs.iter().all(|r| r.error.is_none())
+        self.runs.iter().all(|r| r.error().is_none())
     }
 }
 
@@ -150,10 +150,10 @@ pub struct RunResult {
     pub planner: Option<String>,
     /// Planner parameters in force (after fast-mode overrides).
     pub planner_params: BTreeMap<String, serde_json::Value>,
-    /// Whether the evaluation completed.
-    pub status: RunStatus,
-    /// Why the evaluation failed, if it did.
-    pub error: Option<RunError>,
+    /// Whether the evaluation completed, and why not: `status` and `error` in the report
+    /// ([`RunResult::error`], [`RunResult::fail`]).
+    #[serde(flatten)]
+    pub outcome: Outcome,
     /// The trajectory CSV, relative to the report, when the run produced a trajectory.
     pub trajectory_csv: Option<String>,
     /// The tasks, in mission order of definition.
@@ -174,11 +174,115 @@ pub struct RunResult {
 impl RunResult {
     /// Records `error` as why the run failed, unless an earlier failure is recorded.
     pub fn fail(&mut self, error: PerformError) {
-        if self.error.is_none() {
-            self.error = Some(error.into());
-            self.status = RunStatus::Failed;
+        if self.outcome.0.is_none() {
+            self.outcome.0 = Some(error.into());
         }
     }
+
+    /// Why the evaluation failed, if it did.
+    pub fn error(&self) -> Option<&RunError> {
+        self.outcome.0.as_ref()
+    }
+}
+
+/// A run's outcome: `None` when the evaluation completed, else why it failed. In the report
+/// it is two fields, `status` (derived from it) and `error`.
+#[derive(Clone, Debug, Default)]
+pub struct Outcome(pub Option<RunError>);
+
+impl Outcome {
+    /// `ok`, or `failed` with an error.
+    pub fn status(&self) -> RunStatus {
+        match self.0 {
+            None => RunStatus::Ok,
+            Some(_) => RunStatus::Failed,
+        }
+    }
+}
+
+impl Serialize for Outcome {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        OutcomeFields {
+            status: self.status(),
+            error: self.0.as_ref(),
+        }
+        .serialize(s)
+    }
+}
+
+impl JsonSchema for Outcome {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        OutcomeFields::schema_name()
+    }
+
+    fn inline_schema() -> bool {
+        true
+    }
+
+    fn json_schema(generator: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        OutcomeFields::json_schema(generator)
+    }
+}
+
+/// [`Outcome`] as the report writes it.
+#[derive(Serialize, JsonSchema)]
+#[schemars(rename = "Outcome")]
+struct OutcomeFields<'a> {
+    /// Whether the evaluation completed.
+    status: RunStatus,
+    /// Why the evaluation failed, if it did.
+    error: Option<&'a RunError>,
+}
+
+/// A scored item's result: `None` when it is not scored. In the report it is two fields,
+/// `score` (the interval, derived from it) and `scoring` (how it was reached).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Scored(pub Option<ItemScore>);
+
+impl Scored {
+    /// The score, if scored.
+    pub fn score(&self) -> Option<Score> {
+        self.0.as_ref().map(|s| s.score)
+    }
+
+    /// How the score was reached, if scored.
+    pub fn scoring(&self) -> Option<&ItemScore> {
+        self.0.as_ref()
+    }
+}
+
+impl Serialize for Scored {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        ScoredFields {
+            score: self.score(),
+            scoring: self.scoring(),
+        }
+        .serialize(s)
+    }
+}
+
+impl JsonSchema for Scored {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        ScoredFields::schema_name()
+    }
+
+    fn inline_schema() -> bool {
+        true
+    }
+
+    fn json_schema(generator: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        ScoredFields::json_schema(generator)
+    }
+}
+
+/// [`Scored`] as the report writes it.
+#[derive(Serialize, JsonSchema)]
+#[schemars(rename = "Scored")]
+struct ScoredFields<'a> {
+    /// The score, if scored (the same as `scoring.score`).
+    score: Option<Score>,
+    /// How the score was reached, if scored.
+    scoring: Option<&'a ItemScore>,
 }
 
 /// Why a task's segment ended.
@@ -243,10 +347,9 @@ pub struct TaskResult {
     pub metrics: Metrics,
     /// Names of the metrics the test engineer gave.
     pub given: Vec<String>,
-    /// The task's score, if scored (the same as `scoring.score`).
-    pub score: Option<Score>,
-    /// How the score was reached, if scored.
-    pub scoring: Option<ItemScore>,
+    /// The task's score, if scored: `score` and `scoring` in the report.
+    #[serde(flatten)]
+    pub scored: Scored,
     /// The first path planned for the task (for figures and path percent error), m.
     pub planned_path: Vec<[Real; 2]>,
     /// The survey lines of a survey task, m (for figures; not in the report).
@@ -264,10 +367,9 @@ pub struct ObjectiveResult {
     pub metrics: Metrics,
     /// Names of given metrics.
     pub given: Vec<String>,
-    /// The score (the same as `scoring.score`).
-    pub score: Option<Score>,
-    /// How the score was reached.
-    pub scoring: Option<ItemScore>,
+    /// The score: `score` and `scoring` in the report.
+    #[serde(flatten)]
+    pub scored: Scored,
 }
 
 /// Planner parameters as report values.

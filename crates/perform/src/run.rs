@@ -22,8 +22,8 @@ use crate::metrics::extract::{
     Extraction, RunContext, SurveyLines, by_name, reference_path, search_metrics,
 };
 use crate::result::{
-    ObjectiveResult, REPORT_SCHEMA_VERSION, RunResult, RunSet, RunStatus, ScenarioInfo, SegmentEnd,
-    TaskResult, ToolInfo,
+    ObjectiveResult, Outcome, REPORT_SCHEMA_VERSION, RunResult, RunSet, ScenarioInfo, Scored,
+    SegmentEnd, TaskResult, ToolInfo,
 };
 use crate::scenario::{AutonomySpec, Guidance as AutonomyGuidance, Scenario};
 use crate::scoring::ScoringTree;
@@ -125,7 +125,7 @@ fn fly_and_score(
     }
     r.trajectory_csv = Some(crate::report::trajectory_name(r));
     r.log = Some(flown.log);
-    if r.error.is_none() {
+    if r.error().is_none() {
         tree.score(scenario, r, Some(autonomy));
     }
 }
@@ -155,8 +155,7 @@ fn empty_run(
         replans: 0,
         metrics: Metrics::new(),
         given: Vec::new(),
-        score: None,
-        scoring: None,
+        scored: Scored::default(),
         planned_path: Vec::new(),
         survey_lines: Vec::new(),
     };
@@ -164,8 +163,7 @@ fn empty_run(
         name: o.item.name.clone(),
         metrics: Metrics::new(),
         given: Vec::new(),
-        score: None,
-        scoring: None,
+        scored: Scored::default(),
     };
     RunResult {
         instance: index,
@@ -174,8 +172,7 @@ fn empty_run(
         autonomy: autonomy.map_or_else(|| "given".to_string(), |a| a.name.clone()),
         planner,
         planner_params,
-        status: RunStatus::Ok,
-        error: None,
+        outcome: Outcome::default(),
         trajectory_csv: None,
         tasks: scenario.mission.tasks().iter().map(task).collect(),
         objectives: scenario.objectives.iter().map(objective).collect(),

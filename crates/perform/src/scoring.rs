@@ -2,7 +2,7 @@
 //! objective scored, and the mission rolled up the scoring tree built once per scenario.
 
 use crate::evaluate::{Entry, ItemScore, Metrics, roll_up_entries, score_item};
-use crate::result::RunResult;
+use crate::result::{RunResult, Scored};
 use crate::scenario::{AutonomySpec, MetricValue, Scenario, ScoredItem};
 use crate::{PerformError, WeightPolicy};
 use std::collections::BTreeMap;
@@ -78,8 +78,7 @@ impl ScoringTree {
                     &t.name,
                     &mut t.metrics,
                     &mut t.given,
-                    &mut t.score,
-                    &mut t.scoring,
+                    &mut t.scored,
                     &s.item,
                     "task",
                 )
@@ -93,14 +92,13 @@ impl ScoringTree {
                             &o.name,
                             &mut o.metrics,
                             &mut o.given,
-                            &mut o.score,
-                            &mut o.scoring,
+                            &mut o.scored,
                             &s.item,
                             "objective",
                         )
                     }),
             );
-        for (name, metrics, given, score, scoring, item, what) in items {
+        for (name, metrics, given, scored, item, what) in items {
             let (m, g) = merge_given(metrics, item, given_for(name));
             *metrics = m;
             *given = g;
@@ -108,10 +106,7 @@ impl ScoringTree {
                 continue;
             }
             match score_item(item, metrics, self.policy) {
-                Ok(s) => {
-                    *score = Some(s.score);
-                    *scoring = Some(s);
-                }
+                Ok(s) => *scored = Scored(Some(s)),
                 Err(e) => {
                     first_error.get_or_insert(PerformError::Scoring {
                         item: format!("{what} {name:?}"),
@@ -196,8 +191,8 @@ fn fill(nodes: &[Node], run: &RunResult) -> Vec<Entry> {
                     children,
                 })
             }
-            Node::Task { index, weight } => item(*weight, &run.tasks[*index].scoring),
-            Node::Objective { index, weight } => item(*weight, &run.objectives[*index].scoring),
+            Node::Task { index, weight } => item(*weight, &run.tasks[*index].scored.0),
+            Node::Objective { index, weight } => item(*weight, &run.objectives[*index].scored.0),
         })
         .collect()
 }

@@ -243,5 +243,9 @@ fn report_files_are_written_atomically() {
         .collect();
     assert_eq!(names, ["report.json"]);
     assert_eq!(std::fs::read_to_string(&path).unwrap(), "{}");
+    // A second write replaces the first whole.
+    perform::report::write_atomically(&path, |tmp| std::fs::write(tmp, "[]")).unwrap();
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), "[]");
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
     std::fs::remove_dir_all(&dir).unwrap();
 }

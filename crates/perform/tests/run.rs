@@ -55,7 +55,7 @@ fn an_unknown_obstacle_is_detected_and_avoided_by_replanning() {
     ));
     let set = go(&text);
     let (seeing, blind) = (&set.runs[0], &set.runs[1]);
-    assert!(seeing.error.is_none() && blind.error.is_none());
+    assert!(seeing.error().is_none() && blind.error().is_none());
     let t = &seeing.tasks[0];
     assert_eq!(t.end, Some(SegmentEnd::TaskComplete));
     assert!(t.replans >= 1, "{}", t.replans);
@@ -154,7 +154,7 @@ score = { prior = 5.0 }
     let text = text.replace("speed = 0.6", "speed = 0.6\n");
     let set = go(&text);
     let r = &set.runs[0];
-    assert!(r.error.is_none(), "{:?}", r.error);
+    assert!(r.error().is_none(), "{:?}", r.error());
     let survey = &r.tasks[0];
     assert_eq!(survey.end, Some(SegmentEnd::BatteryWarning));
     assert_eq!(
@@ -203,7 +203,7 @@ goal = [1.0, 6.0]
         r.warnings
     );
     // The binary task failed: 0.
-    assert_eq!(r.tasks[0].score.unwrap().crisp, 0.0);
+    assert_eq!(r.tasks[0].scored.score().unwrap().crisp, 0.0);
     assert_eq!(r.mission.unwrap().crisp, 0.0);
 }
 
@@ -236,12 +236,12 @@ capture_radius = 0.3
     .unwrap();
     let set = run(&s, &RunOptions::default()).unwrap();
     let r = &set.runs[0];
-    assert!(r.error.is_none(), "{:?}", r.error);
+    assert!(r.error().is_none(), "{:?}", r.error());
     let hold = &r.tasks[0];
     let radius = num(&hold.metrics, "station_keeping_radius");
     assert!(radius <= 2.0 + 1e-9 && radius > 0.0, "{radius}");
     assert!(num(&hold.metrics, "duration") >= 20.0);
-    let score = hold.score.unwrap();
+    let score = hold.scored.score().unwrap();
     assert!(score.crisp > 7.0, "{score:?}");
     let dock = &r.tasks[1];
     let t = num(&dock.metrics, "docking_time");
@@ -321,7 +321,7 @@ score = { prior = 5.0 }
             .collect()
     };
     let (slow, fast) = (&set.runs[0], &set.runs[1]);
-    assert!(slow.error.is_none() && fast.error.is_none());
+    assert!(slow.error().is_none() && fast.error().is_none());
     let (t_slow, t_fast) = (
         slow.tasks[1].start_time.unwrap(),
         fast.tasks[1].start_time.unwrap(),

@@ -148,8 +148,8 @@ fn find_result<'a>(run: &'a RunResult, path: &str) -> Option<&'a ItemScore> {
     let mut cur = run
         .tasks
         .iter()
-        .filter_map(|t| t.scoring.as_ref())
-        .chain(run.objectives.iter().filter_map(|o| o.scoring.as_ref()))
+        .filter_map(|t| t.scored.scoring())
+        .chain(run.objectives.iter().filter_map(|o| o.scored.scoring()))
         .find(|s| s.name == first)?;
     for p in parts {
         cur = cur.subtasks.iter().find(|s| s.name == p)?;

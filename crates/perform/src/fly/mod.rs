@@ -153,7 +153,7 @@ pub(crate) fn fly(
         }
     }
     let mission_completed =
-        result.error.is_none() && !stopped && node == MissionNode::End && visits <= max_visits;
+        result.error().is_none() && !stopped && node == MissionNode::End && visits <= max_visits;
     Ok(Flown {
         log: carry.log,
         mission_completed,

@@ -81,7 +81,7 @@ impl Flyer<'_> {
             return Ok(Segment::not_flown());
         };
         let planned = route.path.clone();
-        let remaining = (self.settings.time_limit - carry.t).max(0.0);
+        let remaining = (self.sim.max_time - carry.t).max(0.0);
         let sim_config = SimConfig {
             max_time: plan.time_limit.map_or(remaining, |l| l.min(remaining)),
             seed: derive_seed(self.instance_seed, NOISE_STREAMS + i as u64),

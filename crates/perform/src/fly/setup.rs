@@ -70,9 +70,9 @@ pub(crate) struct Flyer<'a> {
     /// The detection layer the sensors mark (carried from task to task).
     pub layer: OccupancyGrid,
     pub world: World,
-    /// The simulation settings shared by every segment (start, seed and time set per task).
+    /// The simulation settings shared by every segment (start, seed and time set per task);
+    /// `max_time` is the mission's time limit.
     pub sim: SimConfig,
-    pub settings: FlightSettings,
     /// Line-of-sight guidance (lookahead, speed); the acceptance radius is set per route.
     pub los: LosParams,
     pub legs_planned: u64,
@@ -140,7 +140,6 @@ impl<'a> Flyer<'a> {
             grids,
             world,
             sim,
-            settings,
             los,
             legs_planned: 0,
             instance_seed: instance.seed,

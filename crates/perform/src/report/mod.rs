@@ -112,8 +112,8 @@ pub fn scores_csv(scenario: &Scenario, set: &RunSet) -> String {
         for s in r
             .tasks
             .iter()
-            .filter_map(|t| t.scoring.as_ref())
-            .chain(r.objectives.iter().filter_map(|o| o.scoring.as_ref()))
+            .filter_map(|t| t.scored.scoring())
+            .chain(r.objectives.iter().filter_map(|o| o.scored.scoring()))
         {
             rows("", s, r.instance, &r.autonomy, &mut out);
         }

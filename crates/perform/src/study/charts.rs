@@ -2,11 +2,11 @@
 //! per map and sweep, mean time, mean length and success rate against the swept parameter,
 //! and the swept cases' paths.
 
-use super::atomic::write_atomic;
 use super::results::{CaseResult, CaseSummary, StudyResults, SweepMap, SweepResult};
 use super::runner::{Study, StudyMap};
 use crate::PerformError;
 use crate::figures::{Figure, slug};
+use crate::report::write_atomically;
 use grid::svg::{PathStyle, SvgMap};
 use grid::{Point, Real};
 use std::fmt::Write as _;
@@ -51,7 +51,9 @@ pub fn write_figures(dir: &Path, figures: &[Figure]) -> Result<(), PerformError>
         source,
     })?;
     for f in figures {
-        write_atomic(&dir.join(&f.name), f.svg.as_bytes())?;
+        write_atomically(&dir.join(&f.name), |tmp| {
+            std::fs::write(tmp, f.svg.as_bytes())
+        })?;
     }
     Ok(())
 }

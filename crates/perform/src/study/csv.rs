@@ -1,8 +1,8 @@
 //! The runs as CSV: one row per run, in study order.
 
-use super::atomic::write_atomic;
 use super::results::{RunRecord, Setting, StudyResults};
 use crate::PerformError;
+use crate::report::write_atomically;
 use std::path::Path;
 
 /// The CSV header line.
@@ -25,7 +25,7 @@ pub fn csv_text(results: &StudyResults) -> String {
 /// # Errors
 /// [`PerformError::Io`] if the file cannot be written.
 pub fn write_csv(path: &Path, results: &StudyResults) -> Result<(), PerformError> {
-    write_atomic(path, csv_text(results).as_bytes())
+    write_atomically(path, |tmp| std::fs::write(tmp, csv_text(results)))
 }
 
 /// A CSV field, quoted when it holds a comma, a quote or a line break.

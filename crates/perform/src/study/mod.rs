@@ -65,7 +65,6 @@
 //! # Ok::<(), perform::PerformError>(())
 //! ```
 
-mod atomic;
 mod charts;
 mod csv;
 mod results;
