@@ -11,6 +11,20 @@ fn out_dir(tag: &str) -> PathBuf {
     common::temp_dir(&format!("run-{tag}"))
 }
 
+/// Writes scenario `text` to `dir/file` and runs it with `--out dir` and `extra`.
+fn run_text(dir: &Path, file: &str, text: &str, extra: &[&str]) -> std::process::Output {
+    let path = dir.join(file);
+    std::fs::write(&path, text).unwrap();
+    let mut args = vec![
+        "run",
+        path.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ];
+    args.extend(extra);
+    perform(&args)
+}
+
 /// Runs fixture `n` in fast mode into a fresh directory; returns the directory, the parsed
 /// report and stdout.
 fn run_fixture(n: u32, extra: &[&str]) -> (PathBuf, Value, String) {
@@ -372,14 +386,7 @@ fn malformed_scenarios_exit_2_with_file_line_and_column() {
             "name = \"bad\"\n[map]\nsize = [10.0, 10.0]\n[vehicle]\nstart = [1.0, 1.0]\n[[autonomy]]\nname = \"A\"\n{autonomy}\n[[tasks]]\nname = \"go\"\nkind = \"transit\"\ngoal = [8.0, 8.0]\nscore = {{ fis = \"{}\", inputs = {{ distance = \"total_distance\", cpa = \"cpa\" }} }}\n",
             fis.display()
         );
-        let path = dir.join("bad.toml");
-        std::fs::write(&path, text).unwrap();
-        let o = perform(&[
-            "run",
-            path.to_str().unwrap(),
-            "--out",
-            dir.to_str().unwrap(),
-        ]);
+        let o = run_text(&dir, "bad.toml", &text, &[]);
         assert_eq!(o.status.code(), Some(2));
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(err.contains(at), "{err}");
@@ -395,16 +402,9 @@ fn malformed_scenarios_exit_2_with_file_line_and_column() {
 fn every_scenario_problem_is_printed_with_its_location() {
     let dir = out_dir("problems");
     std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("bad.toml");
     // Line 2: `instances = ` is 12 characters; line 6: `weight = ` is 9.
     let text = "name = \"bad\"\ninstances = 0\n[[tasks]]\nname = \"go\"\nkind = \"deploy\"\nweight = -1.0\nscore = { prior = 5.0 }\n";
-    std::fs::write(&path, text).unwrap();
-    let o = perform(&[
-        "run",
-        path.to_str().unwrap(),
-        "--out",
-        dir.to_str().unwrap(),
-    ]);
+    let o = run_text(&dir, "bad.toml", text, &[]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     let first = err.find("bad.toml:2:13: instances must be at least 1");
@@ -451,11 +451,8 @@ fn plan_and_the_hybrid_leg_of_run_give_the_same_path() {
     let map = repo("fixtures/ch3-u-shape/map.toml");
     let dir = out_dir("hybrid-plan-run");
     std::fs::create_dir_all(&dir).unwrap();
-    let scenario = dir.join("hybrid.toml");
-    std::fs::write(
-        &scenario,
-        format!(
-            r#"name = "hybrid-plan-run"
+    let text = format!(
+        r#"name = "hybrid-plan-run"
 map = {map:?}
 [sim]
 time_limit = 5.0
@@ -470,20 +467,11 @@ goal = [25.0, 55.0]
 goal_tolerance = 0.5
 score = {{ prior = 5.0 }}
 "#
-        ),
-    )
-    .unwrap();
-    let out = dir.join("out");
-    let ran = perform(&[
-        "run",
-        scenario.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--no-figures",
-    ]);
+    );
+    let ran = run_text(&dir, "hybrid.toml", &text, &["--no-figures"]);
     assert!(ran.status.success(), "{}", common::stderr(&ran));
     let report: Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+        serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
     let from_run = &report["runs"][0]["tasks"][0]["planned_path"];
     let planned = perform(&[
         "plan",

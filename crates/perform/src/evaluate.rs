@@ -133,13 +133,12 @@ pub fn score_item(
     metrics: &Metrics,
     policy: WeightPolicy,
 ) -> Result<ItemScore, PerformError> {
-    let own = metrics;
     if !item.subtasks.is_empty() {
         let subtasks = item
             .subtasks
             .iter()
             .map(|s| {
-                let mut with_given = own.clone();
+                let mut with_given = metrics.clone();
                 with_given.extend(s.given.iter().map(|(k, v)| (k.clone(), v.clone())));
                 score_item(s, &with_given, policy)
             })
@@ -167,7 +166,8 @@ pub fn score_item(
             reason: "the item has neither a score nor subtasks".into(),
         })?;
     let get = |metric: &str| -> Result<&MetricValue, PerformError> {
-        own.get(metric)
+        metrics
+            .get(metric)
             .ok_or_else(|| PerformError::MetricUnavailable {
                 metric: metric.to_string(),
                 reason: format!(

@@ -1,8 +1,8 @@
 //! Scoring logged runs (a vehicle-sim CSV or a MOOS-IvP `.alog`) as a task of a scenario.
 
 use crate::evaluate::{ItemScore, Metrics, score_item};
-use crate::instance::{Flight, Instance};
-use crate::metrics::extract::{Extraction, RunContext, SurveyLines, by_name, reference_path};
+use crate::instance::Instance;
+use crate::metrics::extract::{Extraction, RunContext, SurveyUnion, by_name, reference_path};
 use crate::scenario::{Scenario, ScoredItem};
 use crate::scoring::merge_given;
 use crate::{PerformError, Score, Track};
@@ -124,21 +124,9 @@ pub fn score_track(
         return LogScore::new(item, &scenario.tasks[i].item, &by_name(m), scenario);
     }
     if let Some(o) = scenario.objectives.iter().find(|o| o.item.name == item) {
-        let mut lines = Vec::new();
-        let mut params = None;
-        for plan in &instance.tasks {
-            if let Flight::Survey(s) = &plan.flight {
-                lines.extend(s.survey.lines.iter().copied());
-                params.get_or_insert((s.line_tolerance, s.min_coverage));
-            }
-        }
-        let (tolerance, min_coverage) = params.unwrap_or((0.0, 1.0));
-        let survey = (!lines.is_empty()).then_some(SurveyLines {
-            lines: &lines,
-            tolerance,
-            min_coverage,
-        });
-        let m = Extraction::objective(&ctx, survey).measure(track)?;
+        let mut survey = SurveyUnion::default();
+        instance.tasks.iter().for_each(|p| survey.add(p));
+        let m = Extraction::objective(&ctx, survey.lines()).measure(track)?;
         return LogScore::new(item, &o.item, &by_name(m), scenario);
     }
     Err(PerformError::UnknownName {

@@ -17,9 +17,9 @@
 
 use crate::evaluate::Metrics;
 use crate::fly::{self, Trial};
-use crate::instance::{Flight, FlightSettings, Instance};
+use crate::instance::{FlightSettings, Instance};
 use crate::metrics::extract::{
-    Extraction, RunContext, SurveyLines, by_name, reference_path, search_metrics,
+    Extraction, RunContext, SurveyUnion, by_name, reference_path, search_metrics,
 };
 use crate::result::{
     ObjectiveResult, Outcome, REPORT_SCHEMA_VERSION, RunResult, RunSet, ScenarioInfo, Scored,
@@ -222,7 +222,7 @@ fn measure_run(
     mission_completed: bool,
     result: &mut RunResult,
 ) -> Result<(), PerformError> {
-    let mut survey: Option<(Vec<[Point; 2]>, Real, Real)> = None;
+    let mut survey = SurveyUnion::default();
     for (tr, plan) in result.tasks.iter_mut().zip(&instance.tasks) {
         let (Some(t0), Some(t1)) = (tr.start_time, tr.end_time) else {
             continue;
@@ -241,10 +241,7 @@ fn measure_run(
             .map(|p| Point::new(p[0], p[1]))
             .collect();
         let reference = reference_path(plan, w.samples()[0].position, Some(&planned));
-        if let Flight::Survey(s) = &plan.flight {
-            let all = survey.get_or_insert_with(|| (Vec::new(), s.line_tolerance, s.min_coverage));
-            all.0.extend(s.survey.lines.iter().copied());
-        }
+        survey.add(plan);
         let mut m = Extraction::task(ctx, plan, &reference).measure(&w)?;
         m.insert(Metric::Replans, MetricValue::Number(tr.replans as Real));
         if let Some(c) = tr.metrics.remove(Metric::Completed.name()) {
@@ -253,21 +250,19 @@ fn measure_run(
         tr.metrics.extend(by_name(m));
     }
     unflown_metrics(instance, result);
-    let lines = survey
-        .as_ref()
-        .map(|(lines, tolerance, min_coverage)| SurveyLines {
-            lines,
-            tolerance: *tolerance,
-            min_coverage: *min_coverage,
-        });
+    if result.objectives.is_empty() {
+        return Ok(());
+    }
+    // Every objective spans the whole run: measured once.
+    let mut m = Extraction::objective(ctx, survey.lines()).measure(track)?;
     let replans: usize = result.tasks.iter().map(|t| t.replans).sum();
+    m.insert(Metric::Replans, MetricValue::Number(replans as Real));
+    // The objective is complete when the mission flow reached its end (a return on the
+    // battery warning counts; a task with no transition for what happened does not).
+    m.insert(Metric::Completed, MetricValue::Bool(mission_completed));
+    let m = by_name(m);
     for o in &mut result.objectives {
-        let mut m = Extraction::objective(ctx, lines).measure(track)?;
-        m.insert(Metric::Replans, MetricValue::Number(replans as Real));
-        // The objective is complete when the mission flow reached its end (a return on the
-        // battery warning counts; a task with no transition for what happened does not).
-        m.insert(Metric::Completed, MetricValue::Bool(mission_completed));
-        o.metrics = by_name(m);
+        o.metrics = m.clone();
     }
     Ok(())
 }

@@ -64,6 +64,34 @@ pub struct SurveyLines<'a> {
     pub min_coverage: Real,
 }
 
+/// The survey lines of several tasks together, for an objective's survey completion, with
+/// the first survey's tolerance and coverage.
+#[derive(Clone, Debug, Default)]
+pub struct SurveyUnion {
+    lines: Vec<[Point; 2]>,
+    first: Option<(Real, Real)>,
+}
+
+impl SurveyUnion {
+    /// Adds `plan`'s lines if it is a survey.
+    pub fn add(&mut self, plan: &TaskPlan) {
+        if let Flight::Survey(s) = &plan.flight {
+            self.first.get_or_insert((s.line_tolerance, s.min_coverage));
+            self.lines.extend(s.survey.lines.iter().copied());
+        }
+    }
+
+    /// The lines, if there are any.
+    pub fn lines(&self) -> Option<SurveyLines<'_>> {
+        let (tolerance, min_coverage) = self.first?;
+        (!self.lines.is_empty()).then_some(SurveyLines {
+            lines: &self.lines,
+            tolerance,
+            min_coverage,
+        })
+    }
+}
+
 /// Everything one window's metrics need besides the track.
 #[derive(Clone, Copy, Debug)]
 pub struct Extraction<'a> {
