@@ -3,7 +3,10 @@
 //! A [`GeoFrame`] places the world frame on the Earth: its origin (0, 0) is a geodetic
 //! [`GeoFrame::origin`], x points east and y north as everywhere in the workspace (see the
 //! crate docs' frame section). Field logs (NMEA, a MOOS-IvP log's `NAV_LAT`/`NAV_LONG`)
-//! carry latitude and longitude; [`GeoFrame::to_local`] turns them into world metres.
+//! carry latitude and longitude; [`GeoFrame::to_local`] turns them into world metres, and
+//! [`GeoFrame::to_geodetic`] turns world metres back into latitude and longitude (for
+//! GeoJSON and other outputs GIS tools read), exactly inverse within
+//! [`MAX_GEODETIC_EXTENT`].
 //!
 //! # Projections
 //!
@@ -31,6 +34,15 @@
 
 use crate::{Point, Real};
 use serde::{Deserialize, Serialize};
+
+mod inverse;
+
+/// How far from the origin [`GeoFrame::to_geodetic`] accepts a world position, m: 1000 km,
+/// far beyond any scenario. Both projections invert exactly (to well under a micrometre)
+/// within it; the tangent plane's own error against the geodesic there is `s³ / (6 R²)`
+/// = 4.2 km, so a position that far out means something only as the image of
+/// [`GeoFrame::to_local`].
+pub const MAX_GEODETIC_EXTENT: Real = 1.0e6;
 
 /// WGS 84 semi-major axis, m.
 pub const WGS84_A: Real = 6_378_137.0;
@@ -74,6 +86,18 @@ pub enum GeoError {
     InvalidLongitude {
         /// The longitude, degrees.
         lon_deg: Real,
+    },
+    /// A world position that is not finite or lies farther than
+    /// [`MAX_GEODETIC_EXTENT`] from the origin, given to [`GeoFrame::to_geodetic`]. Fix:
+    /// keep the scenario's positions within 1000 km of its `[origin]`.
+    #[error("world position ({x}, {y}) m is not within {max} m of the geodetic origin")]
+    OutOfExtent {
+        /// East, m.
+        x: Real,
+        /// North, m.
+        y: Real,
+        /// The largest distance allowed, m.
+        max: Real,
     },
 }
 

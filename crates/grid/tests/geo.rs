@@ -102,3 +102,103 @@ fn bad_coordinates_are_errors() {
     let e = frame.to_local(f64::INFINITY, 0.0).unwrap_err();
     assert_eq!(e.to_string(), "latitude inf degrees is outside [-90, 90]");
 }
+
+// The inverse, world frame to latitude and longitude (issue 17, GeoJSON out). Reference
+// values by pyproj 3.7.2 (PROJ 9.5.1), script:
+//
+// from pyproj import Transformer
+// fwd = Transformer.from_crs("EPSG:4326", "EPSG:32619", always_xy=True)
+// inv = Transformer.from_crs("EPSG:32619", "EPSG:4326", always_xy=True)
+// E0, N0 = fwd.transform(-70.3304, 43.8253); lon, lat = inv.transform(E0 + x, N0 + y)
+// enu = Transformer.from_pipeline("+proj=pipeline +step +proj=cart +ellps=WGS84 "
+//     "+step +proj=topocentric +ellps=WGS84 +lat_0=43.8253 +lon_0=-70.3304 +h_0=0")
+// e, n, up = enu.transform(lon, lat, 0.0)
+
+/// (x, y, lat, lon): PROJ's inverse UTM (EPSG:32619) of the origin's easting and
+/// northing plus (x, y).
+const UTM_INVERSE: [(f64, f64, f64, f64); 5] = [
+    (0.0, 0.0, 43.825300000000, -70.330400000000),
+    (100.0, -50.0, 43.824864401039, -70.329146705455),
+    (-2500.0, 3000.0, 43.851937533316, -70.362096632295),
+    (40000.0, 25000.0, 44.055074384487, -69.836161262527),
+    (-150000.0, -90000.0, 42.979235812826, -72.151587667726),
+];
+
+/// (lat, lon, east, north): PROJ's geocentric (`cart`) then `topocentric` conversion of a
+/// point at height 0 to the origin's tangent plane (its up component, dropped, is
+/// -0.001 to -1497 m).
+const TANGENT_FORWARD: [(f64, f64, f64, f64); 5] = [
+    (43.8263, -70.3304, 0.0, 111.108841),
+    (43.82, -70.34, -772.303469, -588.831730),
+    (43.87, -70.25, 6462.639327, 4969.723621),
+    (43.6, -70.9, -45990.498191, -24873.958475),
+    (44.7, -69.1, 97510.563619, 97915.622847),
+];
+
+#[test]
+fn utm_inverse_matches_proj() {
+    let frame = GeoFrame::new(LAT0, LON0, Projection::Utm).unwrap();
+    for (x, y, lat, lon) in UTM_INVERSE {
+        let (la, lo) = frame.to_geodetic(grid::Point::new(x, y)).unwrap();
+        // 1e-8 degrees is 1.1 mm of latitude: the forward series' stated millimetre.
+        assert!((la - lat).abs() < 1e-8, "({x}, {y}): lat {la} vs {lat}");
+        assert!((lo - lon).abs() < 1e-8, "({x}, {y}): lon {lo} vs {lon}");
+    }
+}
+
+#[test]
+fn tangent_inverse_recovers_the_points_proj_projected() {
+    let frame = GeoFrame::new(LAT0, LON0, Projection::Tangent).unwrap();
+    for (lat, lon, e, n) in TANGENT_FORWARD {
+        let (la, lo) = frame.to_geodetic(grid::Point::new(e, n)).unwrap();
+        // PROJ's east and north are printed to 1e-6 m; 1e-10 degrees is 11 um.
+        assert!((la - lat).abs() < 1e-10, "{lat} {lon}: lat {la}");
+        assert!((lo - lon).abs() < 1e-10, "{lat} {lon}: lon {lo}");
+    }
+}
+
+#[test]
+fn positions_beyond_the_extent_are_errors() {
+    let frame = GeoFrame::new(LAT0, LON0, Projection::Tangent).unwrap();
+    let e = frame.to_geodetic(grid::Point::new(0.0, 1.5e6)).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "world position (0, 1500000) m is not within 1000000 m of the geodetic origin"
+    );
+    assert!(matches!(
+        frame.to_geodetic(grid::Point::new(f64::NAN, 0.0)),
+        Err(GeoError::OutOfExtent { .. })
+    ));
+    // UTM stops at 84 N: 500 km north of 80 N is beyond it.
+    let utm = GeoFrame::new(80.0, 10.0, Projection::Utm).unwrap();
+    assert!(matches!(
+        utm.to_geodetic(grid::Point::new(0.0, 5.0e5)),
+        Err(GeoError::InvalidLatitude { .. })
+    ));
+}
+
+proptest::proptest! {
+    /// world -> geodetic -> world within 1e-6 m for every position within
+    /// `MAX_GEODETIC_EXTENT` of an origin anywhere (UTM: origins whose 1000 km disc stays
+    /// inside UTM's latitudes, 70 S to 74 N).
+    #[test]
+    fn world_geodetic_world_round_trips(
+        lat0 in -89.9..89.9f64,
+        lon0 in -180.0..180.0f64,
+        r in 0.0..grid::geo::MAX_GEODETIC_EXTENT,
+        az in 0.0..std::f64::consts::TAU,
+        utm in proptest::bool::ANY,
+    ) {
+        let (lat0, projection) = if utm {
+            (lat0 * 72.0 / 89.9 + 2.0, Projection::Utm)
+        } else {
+            (lat0, Projection::Tangent)
+        };
+        let frame = GeoFrame::new(lat0, lon0, projection).unwrap();
+        let p = grid::Point::new(r * az.sin(), r * az.cos());
+        let (lat, lon) = frame.to_geodetic(p).unwrap();
+        let q = frame.to_local(lat, lon).unwrap();
+        let err = (q.x - p.x).hypot(q.y - p.y);
+        proptest::prop_assert!(err < 1e-6, "{projection:?} origin ({lat0}, {lon0}) p {p:?}: {err} m");
+    }
+}
