@@ -19,6 +19,7 @@ pub const FUZZ_LIMITS: Limits = Limits {
     max_memory: 256 << 20,
     max_nodes: 10_000,
     max_neighbors: 100,
+    max_iterations: 100_000,
     max_steps: 256,
     max_samples: 100_000,
     max_file_bytes: 1 << 20,

@@ -32,6 +32,10 @@ pub struct Limits {
     pub max_nodes: u64,
     /// Neighbours a roadmap node may connect to. By default 1,000.
     pub max_neighbors: u64,
+    /// Iterations of a tree planner (RRT, RRT*, RRT-Connect): a time budget, each
+    /// iteration drawing one sample and placing at most one node, so the default
+    /// (30,000,000) keeps the nodes within the default memory limit. By default 30,000,000.
+    pub max_iterations: u64,
     /// Values along one input of a fuzzy surface or sweep. By default 2,048.
     pub max_steps: u64,
     /// Samples in one log (rows of a CSV log, records of a MOOS alog). By default
@@ -53,6 +57,7 @@ impl Limits {
         max_memory: 2 << 30,
         max_nodes: 1_000_000,
         max_neighbors: 1_000,
+        max_iterations: 30_000_000,
         max_steps: 2_048,
         max_samples: 10_000_000,
         max_file_bytes: 256 << 20,
@@ -67,6 +72,7 @@ impl Limits {
             Limit::Memory => self.max_memory,
             Limit::Nodes => self.max_nodes,
             Limit::Neighbors => self.max_neighbors,
+            Limit::Iterations => self.max_iterations,
             Limit::Steps => self.max_steps,
             Limit::Samples => self.max_samples,
             Limit::FileBytes => self.max_file_bytes,
@@ -152,6 +158,8 @@ pub enum Limit {
     Nodes,
     /// [`Limits::max_neighbors`].
     Neighbors,
+    /// [`Limits::max_iterations`].
+    Iterations,
     /// [`Limits::max_steps`].
     Steps,
     /// [`Limits::max_samples`].
@@ -172,6 +180,7 @@ impl Limit {
             Limit::Memory => "bytes of memory",
             Limit::Nodes => "nodes",
             Limit::Neighbors => "neighbours",
+            Limit::Iterations => "iterations",
             Limit::Steps => "steps",
             Limit::Samples => "samples",
             Limit::FileBytes => "bytes",
@@ -187,6 +196,7 @@ impl Limit {
             Limit::Memory => "--max-memory-mib",
             Limit::Nodes => "--max-nodes",
             Limit::Neighbors => "--max-neighbors",
+            Limit::Iterations => "--max-iterations",
             Limit::Steps => "--max-steps",
             Limit::Samples => "--max-samples",
             Limit::FileBytes => "--max-file-mib",

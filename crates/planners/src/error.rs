@@ -6,6 +6,10 @@ use grid::{Point, Real};
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum PlanError {
+    /// A node count, neighbour count or iteration budget is over the [`grid::Limits`] in
+    /// force. Lower the parameter, or raise the limit with the flag the message names.
+    #[error("planner budget: {0}")]
+    Limit(#[from] grid::LimitError),
     /// The start is outside the map or in a blocked cell. Move the start or reduce the
     /// obstacle buffer.
     #[error("start ({x:.3}, {y:.3}) is blocked or outside the map", x = start.x, y = start.y)]

@@ -1,7 +1,7 @@
 //! Planning problems, plans and the planner trait.
 
 use crate::PlanError;
-use grid::{CollisionChecker, OccupancyGrid, Point, Real};
+use grid::{CollisionChecker, Limits, OccupancyGrid, Point, Real};
 use std::time::Duration;
 
 /// One planning query.
@@ -27,6 +27,10 @@ pub struct Problem<'a> {
     /// against it, in preference to `checker`, while its A* plans on `grid`. `None` (the
     /// default) means the planning grid; other planners ignore it.
     pub footprint: Option<&'a OccupancyGrid>,
+    /// Bounds on what planning may place and loop over: the sampling planners refuse a
+    /// node count, neighbour count or iteration budget over them, and cap the budgets they
+    /// derive from the map at them ([`Limits::DEFAULT`] unless set).
+    pub limits: Limits,
 }
 
 impl std::fmt::Debug for Problem<'_> {
@@ -38,6 +42,7 @@ impl std::fmt::Debug for Problem<'_> {
             .field("goal", &self.goal)
             .field("goal_tolerance", &self.goal_tolerance)
             .field("footprint", &self.footprint.map(|f| f.geometry()))
+            .field("limits", &self.limits)
             .finish()
     }
 }
@@ -68,7 +73,13 @@ impl<'a> Problem<'a> {
             goal,
             goal_tolerance: 0.0,
             footprint: None,
+            limits: Limits::DEFAULT,
         }
+    }
+
+    /// The problem planned within `limits` ([`Problem::limits`]).
+    pub fn with_limits(self, limits: Limits) -> Self {
+        Self { limits, ..self }
     }
 
     /// The problem with `checker` as its exact free-space test ([`Problem::checker`]).
@@ -267,5 +278,26 @@ pub trait Planner {
     /// ```
     fn derived(&self, _problem: &Problem<'_>) -> Vec<crate::budget::Derived> {
         Vec::new()
+    }
+
+    /// Checks the counts and budgets the parameters set (nodes, neighbours, iterations)
+    /// against `limits`, as [`Planner::plan`] does before allocating, so that a scenario
+    /// or command line can refuse them when it is read. By default (planners whose
+    /// memory follows the grid, already bounded by [`grid::Limits::max_cells`]) `Ok`.
+    ///
+    /// ```
+    /// use grid::{Limit, Limits};
+    /// use planners::{PlanError, registry};
+    /// let prm = registry::build("prm", &[("nodes", "2147483648")])?;
+    /// let Err(PlanError::Limit(e)) = prm.check_limits(&Limits::DEFAULT) else { panic!() };
+    /// assert_eq!(e.limit, Limit::Nodes);
+    /// assert!(registry::build("astar", &[])?.check_limits(&Limits::DEFAULT).is_ok());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`PlanError::Limit`] naming the limit and the flag that raises it.
+    fn check_limits(&self, _limits: &grid::Limits) -> Result<(), PlanError> {
+        Ok(())
     }
 }

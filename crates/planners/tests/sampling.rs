@@ -1,11 +1,13 @@
 //! Sampling planners: RRT, RRT*, RRT-Connect, PRM, PRM* and the multi-query roadmap.
 
-use grid::{Cell, CellState, CollisionChecker, GridGeometry, Map, OccupancyGrid, Point, Real};
+use grid::{
+    Cell, CellState, CollisionChecker, GridGeometry, Limit, Limits, Map, OccupancyGrid, Point, Real,
+};
 use planners::sampling::{
     Prm, PrmParams, PrmStar, PrmStarParams, Roadmap, Rrt, RrtConnect, RrtConnectParams, RrtParams,
     RrtStar, RrtStarParams,
 };
-use planners::{Plan, PlanError, Planner, Problem};
+use planners::{Plan, PlanError, Planner, Problem, registry};
 use proptest::prelude::*;
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
@@ -676,7 +678,6 @@ proptest! {
 
 #[test]
 fn registry_builds_sampling_planners_from_map_parameters() {
-    use planners::registry;
     for name in ["rrt", "rrt-star", "rrt-connect", "prm", "prm-star"] {
         assert!(registry::names().contains(&name), "{name} registered");
         let planner = registry::build(name, &[("seed", "4")]).unwrap();
@@ -716,13 +717,14 @@ fn registry_builds_sampling_planners_from_map_parameters() {
 }
 
 /// Issue 15: `max_neighbors = 1000000000` (an out-of-memory abort before: the k-d tree
-/// reserved room for that many results) plans within memory, and a limit above the node
-/// count is no limit: the same path as a limit equal to the node count.
+/// reserved room for that many results) is refused under the default limits, naming the
+/// flag; with the limit raised it plans within memory, and a neighbour count above the
+/// node count is no limit: the same path as one equal to the node count.
 #[test]
 fn prm_with_a_huge_neighbour_limit_is_bounded_by_the_roadmap() {
     let grid = asv_grid();
     let problem = Problem::new(&grid, Point::new(0.0, 0.0), Point::new(49.0, 99.0));
-    let plan = |max_neighbors| {
+    let prm = |max_neighbors| {
         Prm::new(PrmParams {
             seed: 3,
             nodes: 300,
@@ -730,10 +732,85 @@ fn prm_with_a_huge_neighbour_limit_is_bounded_by_the_roadmap() {
             ..PrmParams::default()
         })
         .unwrap()
-        .plan(&problem)
-        .unwrap()
     };
-    let huge = plan(1_000_000_000);
+    let Err(PlanError::Limit(e)) = prm(1_000_000_000).plan(&problem) else {
+        panic!("max_neighbors 1e9 accepted under the default limits")
+    };
+    assert_eq!(
+        (e.limit, e.value, e.max),
+        (Limit::Neighbors, 1_000_000_000, 1_000)
+    );
+    assert!(e.to_string().contains("--max-neighbors"), "{e}");
+    let raised = problem.with_limits(Limits {
+        max_neighbors: u64::MAX,
+        ..Limits::DEFAULT
+    });
+    let huge = prm(1_000_000_000).plan(&raised).unwrap();
     check_plan(&huge, &problem, &grid, "prm max_neighbors 1e9");
-    assert_eq!(huge.waypoints, plan(100_000).waypoints);
+    assert_eq!(huge.waypoints, prm(300).plan(&raised).unwrap().waypoints);
+}
+
+/// Issue 15: PRM with 2^31 nodes ran for minutes; node counts and iteration budgets over
+/// the limits are refused before anything is sampled, by `plan` and by `check_limits`
+/// alike, while the same planners within the limits plan.
+#[test]
+fn node_and_iteration_budgets_over_the_limits_are_refused() {
+    let grid = asv_grid();
+    let problem = Problem::new(&grid, Point::new(0.0, 0.0), Point::new(49.0, 99.0));
+    let cases = [
+        ("prm", "nodes", "2147483648", Limit::Nodes, 1_000_000),
+        ("prm", "max_nodes", "1000001", Limit::Nodes, 1_000_000),
+        ("prm-star", "nodes", "2147483648", Limit::Nodes, 1_000_000),
+        (
+            "rrt",
+            "iterations",
+            "30000001",
+            Limit::Iterations,
+            30_000_000,
+        ),
+        (
+            "rrt-star",
+            "iterations",
+            "4000000000",
+            Limit::Iterations,
+            30_000_000,
+        ),
+        (
+            "rrt-connect",
+            "iterations",
+            "4000000000",
+            Limit::Iterations,
+            30_000_000,
+        ),
+    ];
+    for (name, param, value, limit, max) in cases {
+        let planner = registry::build(name, &[(param, value), ("seed", "1")]).unwrap();
+        let Err(PlanError::Limit(e)) = planner.plan(&problem) else {
+            panic!("{name} {param}={value} accepted")
+        };
+        assert_eq!(
+            (e.limit, e.value.to_string(), e.max),
+            (limit, value.into(), max)
+        );
+        assert_eq!(
+            planner.check_limits(&Limits::DEFAULT),
+            Err(PlanError::Limit(e))
+        );
+    }
+    // A memory limit refuses a node count its estimate (64 bytes a node) does not fit.
+    let small = Limits {
+        max_memory: 64 * 999,
+        ..Limits::DEFAULT
+    };
+    let prm = registry::build("prm", &[("nodes", "1000")]).unwrap();
+    let Err(PlanError::Limit(e)) = prm.plan(&problem.with_limits(small)) else {
+        panic!("1000 nodes accepted in 63,936 bytes")
+    };
+    assert_eq!((e.limit, e.value), (Limit::Memory, 64_000));
+    // Within the limits (the exact boundary included), they plan.
+    for (name, param, value) in [("prm", "nodes", "300"), ("rrt", "iterations", "30000000")] {
+        let planner = registry::build(name, &[(param, value), ("seed", "1")]).unwrap();
+        assert!(planner.check_limits(&Limits::DEFAULT).is_ok(), "{name}");
+        check_plan(&planner.plan(&problem).unwrap(), &problem, &grid, name);
+    }
 }

@@ -5,9 +5,12 @@
 use super::primitives::{BoxSampler, rng_from_seed};
 use super::roadmap::{Connect, Roadmap};
 use crate::budget::{self, Derived};
-use crate::check::{check_budget, check_count, check_endpoints, check_positive};
+use crate::check::{
+    check_budget, check_count, check_endpoints, check_limit, check_positive, limited_budget,
+};
 use crate::{Plan, PlanError, PlanStats, Planner, Problem, Trace};
 use grid::{CollisionChecker, Real};
+use grid::{Limit, Limits};
 use rand::rngs::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
@@ -356,9 +359,17 @@ impl Prm {
         &self.params
     }
 
-    fn max_nodes(&self, problem: &Problem<'_>) -> u64 {
+    /// The node budget within `problem`'s limits, after checking `nodes` and
+    /// `max_neighbors` against them.
+    fn max_nodes(&self, problem: &Problem<'_>) -> Result<u64, PlanError> {
         let p = &self.params;
-        budget::or_derived(p.max_nodes, || budget::roadmap_nodes(problem.grid, p.nodes))
+        self.check_limits(&problem.limits)?;
+        limited_budget(
+            p.max_nodes,
+            || budget::roadmap_nodes(problem.grid, p.nodes),
+            Limit::Nodes,
+            &problem.limits,
+        )
     }
 
     fn plan_first_solution(&self, problem: &Problem<'_>) -> Result<Plan, PlanError> {
@@ -366,7 +377,7 @@ impl Prm {
         let checker = problem.collision_checker();
         check_endpoints(problem, checker)?;
         let p = &self.params;
-        let max_nodes = self.max_nodes(problem);
+        let max_nodes = self.max_nodes(problem)?;
         let mut roadmap = Roadmap::empty(Connect {
             radius: p.connection_distance,
             max_neighbors: neighbor_limit(p.max_neighbors),
@@ -445,7 +456,7 @@ impl Planner for Prm {
         let started = Instant::now();
         let checker = problem.collision_checker();
         check_endpoints(problem, checker)?;
-        let max_nodes = self.max_nodes(problem);
+        let max_nodes = self.max_nodes(problem)?;
         Growing::prm(checker, &self.params)?.plan(
             problem,
             max_nodes,
@@ -469,6 +480,16 @@ impl Planner for Prm {
         } else {
             Vec::new()
         }
+    }
+
+    fn check_limits(&self, limits: &Limits) -> Result<(), PlanError> {
+        let p = &self.params;
+        check_limit(limits, Limit::Nodes, p.nodes)?;
+        check_limit(limits, Limit::Nodes, p.max_nodes)?;
+        if p.max_neighbors != 0 {
+            limits.check(Limit::Neighbors, p.max_neighbors)?;
+        }
+        Ok(())
     }
 }
 
@@ -507,8 +528,13 @@ impl Planner for PrmStar {
         let checker = problem.collision_checker();
         check_endpoints(problem, checker)?;
         let p = &self.params;
-        let max_nodes =
-            budget::or_derived(p.max_nodes, || budget::roadmap_nodes(problem.grid, p.nodes));
+        self.check_limits(&problem.limits)?;
+        let max_nodes = limited_budget(
+            p.max_nodes,
+            || budget::roadmap_nodes(problem.grid, p.nodes),
+            Limit::Nodes,
+            &problem.limits,
+        )?;
         Growing::prm_star(checker, p)?.plan(problem, max_nodes, p.record_explored, started)
     }
 
@@ -527,5 +553,10 @@ impl Planner for PrmStar {
         } else {
             Vec::new()
         }
+    }
+
+    fn check_limits(&self, limits: &Limits) -> Result<(), PlanError> {
+        check_limit(limits, Limit::Nodes, self.params.nodes)?;
+        check_limit(limits, Limit::Nodes, self.params.max_nodes)
     }
 }

@@ -2,9 +2,12 @@
 
 use super::primitives::{BoxSampler, Reach, rng_from_seed, steer, trace_to_root};
 use crate::budget::{self, Derived};
-use crate::check::{check_budget, check_endpoints, check_positive, check_probability};
+use crate::check::{
+    check_budget, check_endpoints, check_limit, check_positive, check_probability, limited_budget,
+};
 use crate::index::PointIndex;
 use crate::{Plan, PlanError, PlanStats, Planner, Problem, Trace};
+use grid::{Limit, Limits};
 use grid::{Point, Real};
 use rand::RngExt;
 use serde::{Deserialize, Serialize};
@@ -100,8 +103,12 @@ impl Planner for Rrt {
         let p = &self.params;
         let (start, goal) = (problem.start, problem.goal);
         let step = p.connection_distance;
-        let iterations =
-            budget::or_derived(p.iterations, || budget::sampling_iterations(problem.grid));
+        let iterations = limited_budget(
+            p.iterations,
+            || budget::sampling_iterations(problem.grid),
+            Limit::Iterations,
+            &problem.limits,
+        )?;
         let sampler = BoxSampler::new(checker.bounds());
         let mut rng = rng_from_seed(p.seed);
         let mut nodes = vec![start];
@@ -212,5 +219,9 @@ impl Planner for Rrt {
         let mut traced = self.clone();
         traced.params.record_explored = true;
         traced.plan(problem)
+    }
+
+    fn check_limits(&self, limits: &Limits) -> Result<(), PlanError> {
+        check_limit(limits, Limit::Iterations, self.params.iterations)
     }
 }

@@ -2,10 +2,11 @@
 
 use super::primitives::{BoxSampler, Reach, rng_from_seed, steer, trace_to_root};
 use crate::budget::{self, Derived};
-use crate::check::{check_budget, check_endpoints, check_positive};
+use crate::check::{check_budget, check_endpoints, check_limit, check_positive, limited_budget};
 use crate::index::PointIndex;
 use crate::{Plan, PlanError, PlanStats, Planner, Problem, Trace};
 use grid::{CollisionChecker, Point, Real};
+use grid::{Limit, Limits};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -202,8 +203,12 @@ impl Planner for RrtConnect {
         check_endpoints(problem, checker)?;
         let p = &self.params;
         let step = p.connection_distance;
-        let iterations =
-            budget::or_derived(p.iterations, || budget::sampling_iterations(problem.grid));
+        let iterations = limited_budget(
+            p.iterations,
+            || budget::sampling_iterations(problem.grid),
+            Limit::Iterations,
+            &problem.limits,
+        )?;
         let sampler = BoxSampler::new(checker.bounds());
         let mut rng = rng_from_seed(p.seed);
         let mut explored = p.record_explored.then(Vec::new);
@@ -286,5 +291,9 @@ impl Planner for RrtConnect {
         } else {
             Vec::new()
         }
+    }
+
+    fn check_limits(&self, limits: &Limits) -> Result<(), PlanError> {
+        check_limit(limits, Limit::Iterations, self.params.iterations)
     }
 }

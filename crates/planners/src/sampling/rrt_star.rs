@@ -2,10 +2,13 @@
 
 use super::primitives::{BoxSampler, rng_from_seed, steer, trace_to_root};
 use crate::budget::{self, Derived};
-use crate::check::{check_budget, check_endpoints, check_positive, check_probability};
+use crate::check::{
+    check_budget, check_endpoints, check_limit, check_positive, check_probability, limited_budget,
+};
 use crate::index::PointIndex;
 use crate::{Plan, PlanError, PlanStats, Planner, Problem, Trace};
 use grid::{CellState, CollisionChecker, Point, Real};
+use grid::{Limit, Limits};
 use rand::RngExt;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
@@ -120,8 +123,12 @@ impl RrtStar {
         let p = &self.params;
         let (start, goal) = (problem.start, problem.goal);
         let step = p.connection_distance;
-        let iterations =
-            budget::or_derived(p.iterations, || budget::sampling_iterations(problem.grid));
+        let iterations = limited_budget(
+            p.iterations,
+            || budget::sampling_iterations(problem.grid),
+            Limit::Iterations,
+            &problem.limits,
+        )?;
         let sampler = BoxSampler::new(checker.bounds());
         let radius = RewireRadius::new(problem, &sampler, p.gamma_factor, step);
         let link = GoalLink {
@@ -416,5 +423,9 @@ impl Planner for RrtStar {
         } else {
             Vec::new()
         }
+    }
+
+    fn check_limits(&self, limits: &Limits) -> Result<(), PlanError> {
+        check_limit(limits, Limit::Iterations, self.params.iterations)
     }
 }
