@@ -17,6 +17,7 @@ mod mission;
 mod plan;
 mod report;
 mod run;
+mod run_checks;
 mod score;
 mod signals;
 mod sweeps;

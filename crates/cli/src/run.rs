@@ -39,6 +39,9 @@ pub struct RunArgs {
     /// Bounds on the scenario and the files it references.
     #[command(flatten)]
     pub limits: crate::limits::LimitArgs,
+    /// Pass/fail (`--junit`) and optional outputs (`--html`, `--png`).
+    #[command(flatten)]
+    pub report: crate::run_checks::RunReportArgs,
 }
 
 /// Runs `run`. SIGINT or SIGTERM ends it with exit code 130 or 143 and leaves `--out` as it
@@ -72,6 +75,8 @@ pub fn run(args: RunArgs) -> Outcome {
     let options = WriteOptions {
         figures: !args.no_figures,
         interrupt: Some(&signals::INTERRUPT),
+        html: args.report.html,
+        png: args.report.png,
     };
     let files = match write_outputs(&scenario, &set, &out, &options) {
         Ok(files) => files,
@@ -115,6 +120,7 @@ pub fn run(args: RunArgs) -> Outcome {
             }
         );
     }
+    let requirements = crate::run_checks::check(&scenario, &set, &args.report, args.json);
     let failed: Vec<String> = set
         .runs
         .iter()
@@ -125,7 +131,7 @@ pub fn run(args: RunArgs) -> Outcome {
         })
         .collect();
     if failed.is_empty() {
-        Ok(())
+        requirements
     } else {
         Err(evaluation(anyhow::anyhow!(
             "{} of {} runs failed:\n  {}",
@@ -149,7 +155,7 @@ fn fmt_score(s: &Score) -> String {
 }
 
 /// Left-aligned text table.
-fn table(header: &[String], rows: &[Vec<String>]) -> String {
+pub(crate) fn table(header: &[String], rows: &[Vec<String>]) -> String {
     let n = header.len();
     let mut widths: Vec<usize> = header.iter().map(|h| h.chars().count()).collect();
     for r in rows {

@@ -132,6 +132,7 @@ pub mod metrics;
 pub mod mission;
 mod param;
 pub mod report;
+pub mod requirements;
 mod result;
 mod run;
 pub mod scenario;

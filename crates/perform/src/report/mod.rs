@@ -65,9 +65,13 @@
 //! sweeps) go through [`write_atomically`]: a temporary name in their directory, renamed
 //! into place, so each appears complete or not at all.
 
+mod extras;
+pub mod html;
+mod png;
 mod schema;
 mod staged;
 
+pub use png::{MAX_PNG_SIDE, PngError, svg_to_png};
 pub use schema::schema;
 pub use staged::{OUTPUT_ENTRIES, StagedDir};
 
@@ -190,6 +194,8 @@ pub struct OutputFiles {
     pub tables: Vec<PathBuf>,
     /// SVG figures.
     pub figures: Vec<PathBuf>,
+    /// PNG figures (one beside each SVG) and `report.html`, when asked for.
+    pub extras: Vec<PathBuf>,
 }
 
 /// Writes `path` through `write` on a temporary file beside it, renamed into place once
@@ -230,6 +236,10 @@ pub struct WriteOptions<'a> {
     /// Checked before each file: once set (by a SIGINT handler, say), the staged files are
     /// removed, the directory is left as it was and [`PerformError::Interrupted`] returned.
     pub interrupt: Option<&'a AtomicBool>,
+    /// Write `report.html` too ([`html`]): tables and every figure inline.
+    pub html: bool,
+    /// Write a PNG beside every SVG figure ([`svg_to_png`]).
+    pub png: bool,
 }
 
 /// Writes `report.json`, the CSVs and (if asked) the SVG figures as the directory `dir`,
@@ -287,15 +297,19 @@ pub fn write_outputs(
     ] {
         files.tables.push(write(name, &text)?);
     }
-    if options.figures {
+    let mut figs: Vec<Figure> = Vec::new();
+    if options.figures || options.html || options.png {
+        figs = all_figures(scenario, set, 41)?;
+    }
+    if options.figures || options.png {
         mkdir(stage.join("figures"))?;
-        let figs: Vec<Figure> = all_figures(scenario, set, 41)?;
-        for f in figs {
-            files
-                .figures
-                .push(write(&format!("figures/{}", f.name), &f.svg)?);
+        for f in &figs {
+            let name = format!("figures/{}", f.name);
+            files.figures.push(write(&name, &f.svg)?);
         }
     }
+    interrupted()?;
+    files.extras = extras::write(scenario, set, &figs, &stage, dir, options)?;
     files.report = write("report.json", &report_json(set)?)?;
     interrupted()?;
     staged.commit()?;

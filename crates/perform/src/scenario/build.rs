@@ -55,6 +55,13 @@ pub(super) fn scenario(cx: &mut Context<'_>, raw: &RawScenario, path: &Path) -> 
     let mission_name = raw.mission.clone().unwrap_or_else(|| name.clone());
     let mission = mission(cx, mission_name, tasks.tasks, &raw.tasks, &raw.transitions);
     check_sibling_weights(cx, &groups, &tasks.members, &objective_members);
+    let autonomy_names: Vec<String> = raw
+        .autonomy
+        .iter()
+        .map(|a| a.get_ref().name.get_ref().clone())
+        .collect();
+    let requirements =
+        super::requirements::requirements(cx, &raw.requirements, &item_names, &autonomy_names);
 
     // Simulated scenarios need geometry for the kinds they fly.
     if raw.map.is_some() && !raw.autonomy.is_empty() {
@@ -96,6 +103,7 @@ pub(super) fn scenario(cx: &mut Context<'_>, raw: &RawScenario, path: &Path) -> 
         objectives: objectives.into_iter().collect::<Option<_>>()?,
         groups: groups.specs,
         triggers,
+        requirements,
         referenced_files: Vec::new(),
     })
 }

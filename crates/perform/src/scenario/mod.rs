@@ -124,6 +124,13 @@
 //! on = "battery-warning"          # the run event that fires it: task-complete (default),
 //!                                 # battery-warning, obstacle-detected, fault, timeout
 //!
+//! [[requirements]]                # optional: pass or fail (`run` exits 1 when one is
+//! item = "transit"                #   not met); "mission" or a task or objective name
+//! min = 7.0                       # the least score accepted, on [0, 10]
+//! on = "crisp"                    # crisp (default) | lower: the interval's lower bound
+//! autonomy = ["PFM/A*"]           # optional: the autonomies it applies to (default: all)
+//! name = "safe transit"           # optional; default "ITEM ON >= MIN"
+//!
 //! [sweep]                         # optional: a sweep over these parameters, for
 //!                                 # `perform-cli sweep` (the sweep crate reads and checks it;
 //!                                 # `run` ignores it)
@@ -154,6 +161,7 @@ mod groups;
 mod load;
 mod origin;
 mod raw;
+mod requirements;
 mod scoring;
 mod tasks;
 mod transitions;

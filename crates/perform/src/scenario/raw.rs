@@ -42,6 +42,9 @@ pub(super) struct RawScenario {
     pub objectives: Vec<Spanned<RawItem>>,
     #[serde(default)]
     pub transitions: Vec<Spanned<RawTransition>>,
+    /// Pass or fail: minimum scores (`crate::requirements`).
+    #[serde(default)]
+    pub requirements: Vec<Spanned<super::requirements::RawRequirement>>,
     /// A sweep over the scenario's parameters: read and checked by the `sweep` crate
     /// (`perform-cli sweep`); a plain run ignores it.
     #[allow(dead_code)]

@@ -263,6 +263,8 @@ pub struct Scenario {
     pub groups: Vec<GroupSpec>,
     /// Run-time triggers of the transitions.
     pub triggers: Vec<Trigger>,
+    /// The `[[requirements]]`: minimum scores checked after a run (empty: none).
+    pub requirements: Vec<crate::requirements::Requirement>,
     /// Files referenced (FIS and map files), in reference order, for hashing and messages.
     pub referenced_files: Vec<PathBuf>,
 }
