@@ -35,6 +35,8 @@ pub struct HtmlPage {
     pub tables: Vec<HtmlTable>,
     /// Figures, in order: a caption and the SVG document.
     pub figures: Vec<(String, String)>,
+    /// Tables shown after the figures (long detail tables).
+    pub appendix: Vec<HtmlTable>,
 }
 
 const STYLE: &str = "body{font-family:sans-serif;margin:2em;color:#222;max-width:1200px}\
@@ -69,6 +71,9 @@ impl HtmlPage {
                 inline_svg(svg, &format!("f{k}-")),
                 xml_escape(caption)
             );
+        }
+        for t in &self.appendix {
+            render_table(&mut h, t);
         }
         h.push_str("</body>\n</html>\n");
         h
@@ -174,8 +179,13 @@ fn items(r: &RunResult) -> Vec<(String, &ItemScore)> {
     out
 }
 
-/// The tables of a run set: scores, inputs, metrics, roll-up, and requirements if any.
-fn run_tables(scenario: &Scenario, set: &RunSet, checks: &[Check]) -> Vec<HtmlTable> {
+/// The tables of a run set: the requirements if any, scores and roll-up first, then the
+/// detail (fuzzy inputs, metrics) for after the figures.
+fn run_tables(
+    scenario: &Scenario,
+    set: &RunSet,
+    checks: &[Check],
+) -> (Vec<HtmlTable>, Vec<HtmlTable>) {
     let head = |cols: &[&str]| cols.iter().map(|c| (*c).to_string()).collect::<Vec<_>>();
     let mut scores = HtmlTable {
         caption: "Scores".into(),
@@ -264,11 +274,12 @@ fn run_tables(scenario: &Scenario, set: &RunSet, checks: &[Check]) -> Vec<HtmlTa
             }
         }
     }
-    let mut out = vec![scores, inputs, metrics, rollup];
+    let mut first = Vec::new();
     if !checks.is_empty() {
-        out.push(requirements_table(checks));
+        first.push(requirements_table(checks));
     }
-    out
+    first.extend([scores, rollup]);
+    (first, vec![inputs, metrics])
 }
 
 /// The requirement checks as a table: requirement, autonomy, instance, on, score, min,
@@ -340,10 +351,12 @@ pub fn run_page(
             format!("{met} of {} met", checks.len()),
         ));
     }
+    let (tables, appendix) = run_tables(scenario, set, checks);
     HtmlPage {
         title: format!("PERFORM report: {}", scenario.name),
         facts,
-        tables: run_tables(scenario, set, checks),
+        tables,
+        appendix,
         figures: figures
             .iter()
             .map(|f| (f.name.clone(), f.svg.clone()))
@@ -377,6 +390,7 @@ mod tests {
                 rows: vec![vec!["FAIL".into()], vec!["<x>".into()]],
             }],
             figures: Vec::new(),
+            appendix: Vec::new(),
         };
         let h = page.render();
         assert!(h.contains("<title>a&lt;b</title>"));

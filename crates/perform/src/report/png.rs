@@ -105,3 +105,41 @@ pub fn svg_to_png(svg: &str, scale: f32) -> Result<Vec<u8>, PngError> {
         .encode_png()
         .map_err(|e| PngError::Encode(e.to_string()))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pixels_land_where_the_svg_draws_them_and_text_has_a_font() {
+        // A 40 x 20 white canvas with a black band over x in [10, 20): at scale 2 the band
+        // covers pixel columns 20..40 of an 80 x 40 image.
+        let svg = r#"<svg xmlns="http://www.w3.org/2000/svg" width="40" height="20">
+            <rect width="40" height="20" fill="white"/>
+            <rect x="10" width="10" height="20" fill="black"/></svg>"#;
+        let png = svg_to_png(svg, 2.0).unwrap();
+        let img = tiny_skia::Pixmap::decode_png(&png).unwrap();
+        assert_eq!((img.width(), img.height()), (80, 40));
+        let at = |x: u32, y: u32| img.pixel(x, y).unwrap();
+        assert_eq!((at(5, 5).red(), at(5, 5).alpha()), (255, 255));
+        assert_eq!((at(25, 30).red(), at(25, 30).alpha()), (0, 255));
+        assert_eq!(at(45, 10).red(), 255);
+        // Text in a generic family draws glyphs (with no font it would draw nothing).
+        let text = r#"<svg xmlns="http://www.w3.org/2000/svg" width="60" height="20">
+            <text x="2" y="15" font-family="sans-serif" font-size="14">Ag</text></svg>"#;
+        let img = tiny_skia::Pixmap::decode_png(&svg_to_png(text, 1.0).unwrap()).unwrap();
+        let inked = img.pixels().iter().filter(|p| p.alpha() > 128).count();
+        assert!(inked > 20, "{inked} glyph pixels");
+    }
+
+    #[test]
+    fn bad_scales_and_huge_figures_are_refused_before_allocating() {
+        let svg = r#"<svg xmlns="http://www.w3.org/2000/svg" width="100000" height="10"/>"#;
+        assert!(matches!(
+            svg_to_png(svg, 1.0),
+            Err(PngError::TooLarge { .. })
+        ));
+        assert!(matches!(svg_to_png(svg, 0.0), Err(PngError::Scale(_))));
+        assert!(matches!(svg_to_png("<svg", 1.0), Err(PngError::Svg(_))));
+    }
+}
