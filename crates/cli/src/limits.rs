@@ -17,6 +17,15 @@ pub struct LimitArgs {
     /// Size of one input file, MiB.
     #[arg(long, value_name = "MIB", default_value_t = Limits::DEFAULT.max_file_bytes >> 20)]
     pub max_file_mib: u64,
+    /// Nodes a sampling planner (PRM, PRM*) may place.
+    #[arg(long, value_name = "N", default_value_t = Limits::DEFAULT.max_nodes)]
+    pub max_nodes: u64,
+    /// Neighbours a roadmap node may connect to.
+    #[arg(long, value_name = "N", default_value_t = Limits::DEFAULT.max_neighbors)]
+    pub max_neighbors: u64,
+    /// Iterations of a tree planner (RRT, RRT*, RRT-Connect).
+    #[arg(long, value_name = "N", default_value_t = Limits::DEFAULT.max_iterations)]
+    pub max_iterations: u64,
     /// Samples in one log.
     #[arg(long, value_name = "N", default_value_t = Limits::DEFAULT.max_samples)]
     pub max_samples: u64,
@@ -35,6 +44,9 @@ impl LimitArgs {
             max_cells: self.max_cells,
             max_memory: self.max_memory_mib.saturating_mul(1 << 20),
             max_file_bytes: self.max_file_mib.saturating_mul(1 << 20),
+            max_nodes: self.max_nodes,
+            max_neighbors: self.max_neighbors,
+            max_iterations: self.max_iterations,
             max_samples: self.max_samples,
             max_tasks: self.max_tasks,
             max_obstacles: self.max_obstacles,

@@ -205,11 +205,13 @@ pub(crate) fn plan_failure(e: PlanError) -> Failure {
 
 /// Runs `perform-cli plan`.
 pub fn run(args: PlanArgs) -> Outcome {
-    let loaded = load(&args.map, &args.limits.limits()).map_err(bad_input)?;
+    let limits = args.limits.limits();
+    let loaded = load(&args.map, &limits).map_err(bad_input)?;
     let map = &loaded.map;
     let entry = registry::entry(&args.planner).map_err(bad_input)?;
     let mut settings = Settings::resolve(entry, map, &args.params, args.seed).map_err(bad_input)?;
     let planner = entry.build(&settings.borrowed()).map_err(bad_input)?;
+    planner.check_limits(&limits).map_err(bad_input)?;
     // What the hull itself may not touch, for planners that measure clearance (the
     // hybrid), as every run leg has it.
     let footprint = map.footprint_grid().map_err(bad_input)?;
@@ -230,6 +232,7 @@ pub fn run(args: PlanArgs) -> Outcome {
             planner: planner.as_ref(),
             map,
             footprint: &footprint,
+            limits,
             settings: &mut settings,
             json: args.json,
         };
@@ -237,8 +240,9 @@ pub fn run(args: PlanArgs) -> Outcome {
     }
     let start = endpoint(&loaded, args.start, map.start(), "start").map_err(bad_input)?;
     let goal = endpoint(&loaded, args.goal, map.goal(), "goal").map_err(bad_input)?;
-    let mut problem =
-        Problem::new(map.grid(), start, goal).with_goal_tolerance(args.goal_tolerance);
+    let mut problem = Problem::new(map.grid(), start, goal)
+        .with_goal_tolerance(args.goal_tolerance)
+        .with_limits(limits);
     if let Some(checker) = &loaded.checker {
         problem = problem.with_checker(checker);
     }

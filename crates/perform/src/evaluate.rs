@@ -28,6 +28,44 @@ pub struct InputValue {
     /// The crisp value the input received (after rescaling or term lookup, before
     /// saturation to the domain).
     pub crisp: f64,
+    /// When `crisp` lies outside the input's domain: the bound it was saturated to, the
+    /// value the system evaluated (the dissertation's rule: "automatically default to this
+    /// saturated maximum value"). Absent inside the domain.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub saturated_to: Option<f64>,
+}
+
+impl InputValue {
+    /// "metric cpa = 12.5 is outside the domain of input cpa: scored as 10", when the
+    /// input was saturated.
+    pub fn saturation_note(&self) -> Option<String> {
+        let used = self.saturated_to?;
+        Some(format!(
+            "metric {} = {} is outside the domain of input {}: scored as {used}",
+            self.metric, self.crisp, self.input
+        ))
+    }
+}
+
+impl ItemScore {
+    /// The [`InputValue::saturation_note`]s of this item and its subtasks, each prefixed
+    /// with the item's path (`survey/lines: metric ...`).
+    pub fn saturation_notes(&self) -> Vec<String> {
+        let mut notes: Vec<String> = self
+            .inputs
+            .iter()
+            .filter_map(InputValue::saturation_note)
+            .map(|n| format!("{}: {n}", self.name))
+            .collect();
+        for sub in &self.subtasks {
+            notes.extend(
+                sub.saturation_notes()
+                    .into_iter()
+                    .map(|n| format!("{}/{n}", self.name)),
+            );
+        }
+        notes
+    }
 }
 
 /// The scored result of one item, with its subtasks'.
@@ -232,11 +270,18 @@ fn fuzzy_score<'m>(
             });
         }
         crisp.push(x);
+        let saturated_to = system
+            .inputs()
+            .iter()
+            .find(|var| var.name() == b.input)
+            .map(|var| var.saturate(x))
+            .filter(|&used| used != x);
         values.push(InputValue {
             input: b.input.clone(),
             metric: b.metric.clone(),
             value: v.clone(),
             crisp: x,
+            saturated_to,
         });
     }
     let context = || format!("fuzzy system {:?} (item {:?})", system.name(), item.name);

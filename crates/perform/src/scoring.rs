@@ -98,6 +98,7 @@ impl ScoringTree {
                         )
                     }),
             );
+        let mut saturated = Vec::new();
         for (name, metrics, given, scored, item, what) in items {
             let (m, g) = merge_given(metrics, item, given_for(name));
             *metrics = m;
@@ -106,7 +107,15 @@ impl ScoringTree {
                 continue;
             }
             match score_item(item, metrics, self.policy) {
-                Ok(s) => *scored = Scored(Some(s)),
+                Ok(s) => {
+                    // Inputs outside a fuzzy system's domain are scored at its bound, and said.
+                    saturated.extend(
+                        s.saturation_notes()
+                            .into_iter()
+                            .map(|n| format!("{what} {n}")),
+                    );
+                    *scored = Scored(Some(s));
+                }
                 Err(e) => {
                     first_error.get_or_insert(PerformError::Scoring {
                         item: format!("{what} {name:?}"),
@@ -115,6 +124,7 @@ impl ScoringTree {
                 }
             }
         }
+        run.warnings.append(&mut saturated);
         if let Some(e) = first_error {
             run.fail(e);
             return;

@@ -210,3 +210,127 @@ fn a_start_inside_an_obstacle_is_refused_as_plan_refuses_it() {
     let s = Scenario::from_toml_str(&text, Path::new("s.toml")).unwrap();
     assert!(perform::instance::Instance::nominal(&s).is_ok());
 }
+
+#[test]
+fn a_seed_over_2_pow_53_is_refused_at_its_key() {
+    let text = SURVEY.replace(
+        "name = \"survey\"\n[map]",
+        "name = \"survey\"\nseed = 9007199254740992\n[map]",
+    );
+    let (line, column, message) = problem(&text);
+    assert_eq!((line, column), (2, 8));
+    assert!(
+        message.contains("9007199254740992 is over 2^53 - 1"),
+        "{message}"
+    );
+    let text = SURVEY.replace(
+        "name = \"survey\"\n[map]",
+        "name = \"survey\"\nseed = 9007199254740991\n[map]",
+    );
+    let scenario = Scenario::from_toml_str(&text, Path::new("s.toml")).unwrap();
+    assert_eq!(scenario.seed, (1 << 53) - 1);
+}
+
+#[test]
+fn an_unknown_key_in_an_inline_survey_is_located() {
+    let text = SURVEY.replace("spacing = 2.0 }", "spacing = 2.0, spaceing = 3.0 }");
+    let (line, _, message) = problem(&text);
+    assert_eq!(line, 10);
+    assert!(message.contains("spaceing"), "{message}");
+    let text = SURVEY.replace("prior = 5.0 }", "prior = 5.0, priro = 1.0 }");
+    let (line, _, message) = problem(&text);
+    assert_eq!(line, 11);
+    assert!(message.contains("priro"), "{message}");
+}
+
+#[test]
+fn a_planner_over_the_node_limit_is_refused_when_the_scenario_is_read() {
+    let text = format!(
+        "{SURVEY}[[autonomy]]\nname = \"PRM\"\nplanner = \"prm\"\nparams = {{ nodes = 2147483648 }}\n"
+    );
+    // Located at the autonomy's table, the line after the survey's 11.
+    let (line, _, message) = problem(&text);
+    assert_eq!(line, 12);
+    assert_eq!(
+        message,
+        "autonomy \"PRM\": planner budget: 2147483648 nodes exceed the limit of 1000000 (raise it with --max-nodes)"
+    );
+    let raised = grid::Limits {
+        max_nodes: 1 << 32,
+        max_memory: 1 << 40,
+        ..grid::Limits::DEFAULT
+    };
+    assert!(Scenario::from_toml_str_with(&text, Path::new("s.toml"), &raised).is_ok());
+}
+
+/// Issue 15: a metric outside its fuzzy input's domain is scored at the domain's bound (the
+/// dissertation's rule) and said so: a warning on the run and `saturated_to` in the report.
+/// Case VI's station-keeping input `distance` has the domain [0, 20] m.
+#[test]
+fn a_metric_outside_its_fuzzy_domain_is_reported_as_saturated() {
+    let path = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/case-study-6-fis.toml"
+    ));
+    let run_with = |radius: &str| {
+        let text = std::fs::read_to_string(path).unwrap().replace(
+            "station_keeping_radius = 5.5",
+            &format!("station_keeping_radius = {radius}"),
+        );
+        let scenario = Scenario::from_toml_str(&text, path).unwrap();
+        perform::run(&scenario, &perform::RunOptions::default()).unwrap()
+    };
+    let set = run_with("1000.0");
+    let run = &set.runs[0];
+    let notes: Vec<&String> = run
+        .warnings
+        .iter()
+        .filter(|w| w.contains("outside"))
+        .collect();
+    assert_eq!(notes.len(), 1, "{:?}", run.warnings);
+    assert!(
+        notes[0].contains(
+            "metric station_keeping_radius = 1000 is outside the domain of input distance: scored as 20"
+        ),
+        "{}",
+        notes[0]
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&perform::report::report_json(&set).unwrap()).unwrap();
+    let inputs: Vec<&serde_json::Value> = json["runs"][0]["tasks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|t| t["scoring"]["inputs"].as_array())
+        .flatten()
+        .collect();
+    let saturated: Vec<_> = inputs
+        .iter()
+        .filter(|i| i.get("saturated_to").is_some())
+        .collect();
+    assert_eq!(saturated.len(), 1, "{inputs:?}");
+    assert_eq!(saturated[0]["crisp"], 1000.0);
+    assert_eq!(saturated[0]["saturated_to"], 20.0);
+    // Scored as its bound: the same task score as a radius of exactly 20 m, which is no
+    // saturation.
+    let at_bound = run_with("20.0");
+    assert!(
+        at_bound.runs[0]
+            .warnings
+            .iter()
+            .all(|w| !w.contains("outside"))
+    );
+    let task = |s: &perform::RunSet| {
+        s.runs[0]
+            .tasks
+            .iter()
+            .find_map(|t| {
+                t.scored
+                    .scoring()
+                    .filter(|sc| sc.inputs.iter().any(|i| i.input == "distance"))
+                    .map(|sc| sc.score.crisp)
+            })
+            .unwrap()
+    };
+    assert_eq!(task(&set), task(&at_bound));
+}

@@ -61,6 +61,8 @@ pub(crate) struct Run<'a> {
     pub(crate) map: &'a Map,
     /// The footprint grid.
     pub(crate) footprint: &'a OccupancyGrid,
+    /// The limits every query is planned within.
+    pub(crate) limits: grid::Limits,
     /// The settings (derived values filled in from the first query).
     pub(crate) settings: &'a mut Settings,
     /// Print JSON.
@@ -79,6 +81,7 @@ pub(crate) fn run(run: Run<'_>, scen: &Path, which: Which) -> Outcome {
             g.cell_center(s.goal),
         )
         .with_footprint(run.footprint)
+        .with_limits(run.limits)
     };
     run.settings.derive(run.planner, &problem_of(&scenarios[0]));
     let height = g.height();

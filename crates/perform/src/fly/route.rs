@@ -40,6 +40,7 @@ impl Flyer<'_> {
                 None => vec![at, goal],
                 Some(p) => plan_leg(
                     p.as_ref(),
+                    &self.limits,
                     &self.grids.plan,
                     &self.grids.footprint,
                     at,
@@ -62,6 +63,7 @@ impl Flyer<'_> {
 /// ends at `goal`.
 fn plan_leg(
     planner: &dyn Planner,
+    limits: &grid::Limits,
     grid: &OccupancyGrid,
     footprint: &OccupancyGrid,
     from: Point,
@@ -73,6 +75,7 @@ fn plan_leg(
         Problem::new(grid, start, goal)
             .with_footprint(footprint)
             .with_goal_tolerance(tolerance)
+            .with_limits(*limits)
     };
     let failed = |source| PerformError::Plan {
         context: format!(

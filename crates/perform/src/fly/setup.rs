@@ -80,6 +80,8 @@ pub(crate) struct Flyer<'a> {
     pub los: LosParams,
     pub legs_planned: u64,
     pub instance_seed: u64,
+    /// The scenario's limits, which every leg is planned within.
+    pub limits: grid::Limits,
 }
 
 impl<'a> Flyer<'a> {
@@ -147,6 +149,7 @@ impl<'a> Flyer<'a> {
             los,
             legs_planned: 0,
             instance_seed: instance.seed,
+            limits: scenario.limits,
         })
     }
 

@@ -83,9 +83,13 @@ fn guidance(
             let entry = planners::registry::entry(p.get_ref())
                 .map_err(|e| cx.at(p, format!("autonomy {name:?}: {e}")))
                 .ok()?;
-            entry
+            let planner = entry
                 .build_from_table(&ar.params)
                 .map_err(|e| cx.at(a, format!("autonomy {name:?}: {}", error_chain(&e))))
+                .ok()?;
+            planner
+                .check_limits(cx.limits())
+                .map_err(|e| cx.at(a, format!("autonomy {name:?}: {e}")))
                 .ok()?;
             Some(Guidance::Planner {
                 planner: p.get_ref().clone(),

@@ -87,7 +87,7 @@ pub(super) fn scenario(cx: &mut Context<'_>, raw: &RawScenario, path: &Path) -> 
         description: raw.description.clone(),
         path: path.to_path_buf(),
         hash: String::new(),
-        seed: raw.seed,
+        seed: seed(cx, raw),
         instances,
         weight_policy: raw.weight_policy,
         map,
@@ -105,7 +105,28 @@ pub(super) fn scenario(cx: &mut Context<'_>, raw: &RawScenario, path: &Path) -> 
         triggers,
         requirements,
         referenced_files: Vec::new(),
+        limits: *cx.limits(),
     })
+}
+
+/// The scenario's `seed` (default 0): at most 2^53 - 1, the largest integer every JSON
+/// reader keeps exactly, since report.json records it.
+fn seed(cx: &mut Context<'_>, raw: &RawScenario) -> u64 {
+    const MAX_JSON_INTEGER: u64 = (1 << 53) - 1;
+    match &raw.seed {
+        Some(s) if *s.get_ref() > MAX_JSON_INTEGER => {
+            cx.at(
+                s,
+                format!(
+                    "seed {} is over 2^53 - 1 ({MAX_JSON_INTEGER}), the largest integer a JSON reader keeps exactly",
+                    s.get_ref()
+                ),
+            );
+            0
+        }
+        Some(s) => *s.get_ref(),
+        None => 0,
+    }
 }
 
 /// The scenario's name (trimmed, not empty), after checking the schema version.

@@ -19,8 +19,7 @@ pub(super) struct RawScenario {
     pub name: Spanned<String>,
     pub description: Option<String>,
     pub mission: Option<String>,
-    #[serde(default)]
-    pub seed: u64,
+    pub seed: Option<Spanned<u64>>,
     pub instances: Option<Spanned<u32>>,
     #[serde(default)]
     pub weight_policy: WeightPolicy,

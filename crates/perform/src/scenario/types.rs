@@ -267,6 +267,8 @@ pub struct Scenario {
     pub requirements: Vec<crate::requirements::Requirement>,
     /// Files referenced (FIS and map files), in reference order, for hashing and messages.
     pub referenced_files: Vec<PathBuf>,
+    /// The limits the scenario was loaded within; its planners plan within them too.
+    pub limits: grid::Limits,
 }
 
 impl Scenario {
