@@ -36,6 +36,15 @@ pub struct RunArgs {
     /// Do not write SVG figures.
     #[arg(long)]
     pub no_figures: bool,
+    /// Also write one MCAP file per run (runs/INSTANCE-AUTONOMY.mcap) for Foxglove: pose,
+    /// paths, obstacles, grid, events and scores over time.
+    #[arg(long)]
+    pub mcap: bool,
+    /// Also write runs.geojson: trajectories, planned paths, obstacles, start and goals in
+    /// longitude and latitude, with autonomy, task and score properties. Needs the
+    /// scenario's [origin].
+    #[arg(long)]
+    pub geojson: bool,
     /// Bounds on the scenario and the files it references.
     #[command(flatten)]
     pub limits: crate::limits::LimitArgs,
@@ -49,6 +58,11 @@ pub struct RunArgs {
 pub fn run(args: RunArgs) -> Outcome {
     signals::install();
     let scenario = Scenario::load_with(&args.scenario, &args.limits.limits()).map_err(bad_input)?;
+    if args.geojson && scenario.origin.is_none() {
+        return Err(bad_input(perform::export::ExportError::NoOrigin {
+            scenario: args.scenario.clone(),
+        }));
+    }
     let options = RunOptions {
         seed: args.seed,
         fast: args.fast,
@@ -77,6 +91,8 @@ pub fn run(args: RunArgs) -> Outcome {
         interrupt: Some(&signals::INTERRUPT),
         html: args.report.html,
         png: args.report.png,
+        mcap: args.mcap,
+        geojson: args.geojson,
     };
     let files = match write_outputs(&scenario, &set, &out, &options) {
         Ok(files) => files,

@@ -283,6 +283,9 @@ pub enum PerformError {
         #[source]
         source: std::io::Error,
     },
+    /// An MCAP or GeoJSON export could not be written ([`crate::export`]).
+    #[error(transparent)]
+    Export(#[from] crate::export::ExportError),
 }
 
 /// One problem in a scenario file: where, and what is wrong and what was expected.

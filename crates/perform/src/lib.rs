@@ -122,6 +122,7 @@ pub mod alog;
 mod error;
 pub mod evaluate;
 mod event;
+pub mod export;
 pub mod external;
 pub mod figures;
 mod fly;

@@ -65,11 +65,11 @@
 //! sweeps) go through [`write_atomically`]: a temporary name in their directory, renamed
 //! into place, so each appears complete or not at all.
 
-mod extras;
 pub mod html;
 mod png;
 mod schema;
 mod staged;
+mod extras;
 
 pub use png::{MAX_PNG_SIDE, PngError, svg_to_png};
 pub use schema::schema;
@@ -196,6 +196,8 @@ pub struct OutputFiles {
     pub figures: Vec<PathBuf>,
     /// PNG figures (one beside each SVG) and `report.html`, when asked for.
     pub extras: Vec<PathBuf>,
+    /// MCAP files and `runs.geojson`, when asked for.
+    pub exports: Vec<PathBuf>,
 }
 
 /// Writes `path` through `write` on a temporary file beside it, renamed into place once
@@ -240,6 +242,12 @@ pub struct WriteOptions<'a> {
     pub html: bool,
     /// Write a PNG beside every SVG figure ([`svg_to_png`]).
     pub png: bool,
+    /// Write an MCAP file per run for Foxglove, `runs/<instance>-<autonomy>.mcap`
+    /// ([`crate::export::mcap`]).
+    pub mcap: bool,
+    /// Write the run set as GeoJSON, `runs.geojson` ([`crate::export::geojson`]); needs
+    /// the scenario's `[origin]`.
+    pub geojson: bool,
 }
 
 /// Writes `report.json`, the CSVs and (if asked) the SVG figures as the directory `dir`,
@@ -310,6 +318,19 @@ pub fn write_outputs(
     }
     interrupted()?;
     files.extras = extras::write(scenario, set, &figs, &stage, dir, options)?;
+    if options.mcap {
+        for r in &set.runs {
+            interrupted()?;
+            let name = crate::export::mcap_name(r);
+            if crate::export::write_mcap(&stage.join(&name), scenario, r)? {
+                files.exports.push(dir.join(name));
+            }
+        }
+    }
+    if options.geojson {
+        let text = crate::export::geojson(scenario, set)?;
+        files.exports.push(write(crate::export::GEOJSON_NAME, &text)?);
+    }
     files.report = write("report.json", &report_json(set)?)?;
     interrupted()?;
     staged.commit()?;

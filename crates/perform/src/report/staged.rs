@@ -19,13 +19,14 @@ use std::path::{Path, PathBuf};
 
 /// The entries of an output directory: a target holding only these (or nothing) may be
 /// replaced.
-pub const OUTPUT_ENTRIES: [&str; 6] = [
+pub const OUTPUT_ENTRIES: [&str; 7] = [
     "report.json",
     "scores.csv",
     "metrics.csv",
     "runs",
     "figures",
     "report.html",
+    "runs.geojson",
 ];
 
 /// An output directory being written: files go under [`StagedDir::path`], and
