@@ -378,3 +378,164 @@ fn mcap_per_run_reads_back_with_the_runs_samples_and_times() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Case II's `[origin]` (fixtures/case-study-2.toml).
+const ORIGIN: (f64, f64) = (43.1361, -70.9395);
+
+fn position(p: &geojson::Position) -> (f64, f64) {
+    assert_eq!(p.len(), 2, "[lon, lat] without altitude");
+    (p[0], p[1])
+}
+
+#[test]
+fn geojson_reads_back_with_an_independent_parser_and_maps_back_to_the_frame() {
+    use geojson::{GeoJson, GeometryValue};
+    let dir = common::temp_dir("export-geojson");
+    let out = dir.join("cs2");
+    let report = run("fixtures/case-study-2.toml", &out, &["--geojson"]);
+    let text = std::fs::read_to_string(out.join("runs.geojson")).unwrap();
+    let GeoJson::FeatureCollection(fc) = text.parse::<GeoJson>().unwrap() else {
+        panic!("not a FeatureCollection");
+    };
+    let runs = report["runs"].as_array().unwrap();
+    let prop = |f: &geojson::Feature, k: &str| f.properties.as_ref().unwrap()[k].clone();
+    let mut kinds: BTreeMap<String, usize> = BTreeMap::new();
+    for f in &fc.features {
+        *kinds
+            .entry(prop(f, "kind").as_str().unwrap().into())
+            .or_default() += 1;
+    }
+    // Two autonomies, one transit each (one planned path each), the two unknown obstacles,
+    // one start and one goal.
+    let expected: BTreeMap<String, usize> = [
+        ("trajectory", 2),
+        ("planned_path", 2),
+        ("obstacle", 2),
+        ("start", 1),
+        ("goal", 1),
+    ]
+    .into_iter()
+    .map(|(k, n)| (k.to_string(), n))
+    .collect();
+    assert_eq!(kinds, expected);
+    assert_eq!(runs.len(), 2);
+    let frame =
+        grid::geo::GeoFrame::new(ORIGIN.0, ORIGIN.1, grid::geo::Projection::Tangent).unwrap();
+    let e2 = 1.0 / 298.257_223_563 * (2.0 - 1.0 / 298.257_223_563);
+    let w = 1.0 - e2 * ORIGIN.0.to_radians().sin().powi(2);
+    // Metres per radian of latitude and of longitude at the origin (meridian and prime
+    // vertical radii of curvature): the first-order map of a few metres, good to s^2 / R.
+    let (rho, nu_cos) = (
+        6_378_137.0 * (1.0 - e2) / w.powf(1.5),
+        6_378_137.0 / w.sqrt() * ORIGIN.0.to_radians().cos(),
+    );
+    let first_order = |lon: f64, lat: f64| {
+        (
+            (lon - ORIGIN.1).to_radians() * nu_cos,
+            (lat - ORIGIN.0).to_radians() * rho,
+        )
+    };
+    for f in &fc.features {
+        let geometry = &f.geometry.as_ref().unwrap().value;
+        let kind = prop(f, "kind");
+        match (kind.as_str().unwrap(), geometry) {
+            ("trajectory", GeometryValue::LineString { coordinates }) => {
+                let run = runs
+                    .iter()
+                    .find(|r| r["autonomy"] == prop(f, "autonomy"))
+                    .unwrap();
+                assert_eq!(prop(f, "instance"), 0);
+                assert_eq!(prop(f, "status"), "ok");
+                for (k, end) in [("score_crisp", "crisp"), ("score_lower", "lower")] {
+                    assert_eq!(prop(f, k), run["mission"][end], "{k}");
+                }
+                let rows = csv_rows(&out.join(run["trajectory_csv"].as_str().unwrap()));
+                assert_eq!(coordinates.len(), rows.len());
+                for k in [0, rows.len() / 3, rows.len() - 1] {
+                    let (lon, lat) = position(&coordinates[k]);
+                    let p = frame.to_local(lat, lon).unwrap();
+                    let err = (p.x - rows[k].x).hypot(p.y - rows[k].y);
+                    assert!(err < 1e-6, "vertex {k}: {err} m");
+                    let (x, y) = first_order(lon, lat);
+                    assert!((x - rows[k].x).hypot(y - rows[k].y) < 1e-3);
+                }
+            }
+            ("planned_path", GeometryValue::LineString { coordinates }) => {
+                let run = runs
+                    .iter()
+                    .find(|r| r["autonomy"] == prop(f, "autonomy"))
+                    .unwrap();
+                let task = &run["tasks"][0];
+                assert_eq!(prop(f, "task"), task["name"]);
+                assert_eq!(prop(f, "task_kind"), "transit");
+                assert_eq!(prop(f, "score_upper"), task["score"]["upper"]);
+                let plan = task["planned_path"].as_array().unwrap();
+                assert_eq!(coordinates.len(), plan.len());
+                let (lon, lat) = position(&coordinates[1]);
+                let p = frame.to_local(lat, lon).unwrap();
+                let (x, y) = (plan[1][0].as_f64().unwrap(), plan[1][1].as_f64().unwrap());
+                assert!((p.x - x).hypot(p.y - y) < 1e-6);
+            }
+            ("obstacle", GeometryValue::Polygon { coordinates }) => {
+                assert_eq!(prop(f, "known"), false);
+                assert_eq!(prop(f, "shape"), "rectangle");
+                let ring: Vec<(f64, f64)> = coordinates[0].iter().map(position).collect();
+                assert_eq!(ring.len(), 5);
+                assert_eq!(ring[0], ring[4], "closed");
+                // RFC 7946: exterior rings counter-clockwise (positive shoelace area in
+                // longitude-latitude).
+                let area: f64 = ring
+                    .windows(2)
+                    .map(|w| w[0].0 * w[1].1 - w[1].0 * w[0].1)
+                    .sum();
+                assert!(area > 0.0);
+                // Obstacle A spans x 6.9-7.9, y 2.5-7.03; B x 10.1-11.1, y 4.97-9.5.
+                let corners: Vec<(f64, f64)> = ring
+                    .iter()
+                    .map(|&(lon, lat)| first_order(lon, lat))
+                    .collect();
+                let near = |x: f64, y: f64| corners.iter().any(|c| (c.0 - x).hypot(c.1 - y) < 1e-3);
+                assert!(
+                    (near(6.9, 2.5) && near(7.9, 7.03)) || (near(10.1, 4.97) && near(11.1, 9.5)),
+                    "{corners:?}"
+                );
+            }
+            ("start", GeometryValue::Point { coordinates }) => {
+                let (lon, lat) = position(coordinates);
+                let (x, y) = first_order(lon, lat);
+                assert!((x - 1.5).hypot(y - 6.0) < 1e-3, "start ({x}, {y})");
+            }
+            ("goal", GeometryValue::Point { coordinates }) => {
+                assert_eq!(prop(f, "task"), "transit");
+                let (lon, lat) = position(coordinates);
+                let (x, y) = first_order(lon, lat);
+                assert!((x - 16.5).hypot(y - 6.0) < 1e-3, "goal ({x}, {y})");
+            }
+            (k, g) => panic!("{k}: unexpected geometry {g:?}"),
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn geojson_without_an_origin_is_refused_before_running() {
+    let dir = common::temp_dir("export-geojson-no-origin");
+    let out = dir.join("out");
+    let s = repo("fixtures/case-study-1.toml");
+    let o = perform(&[
+        "run",
+        s.to_str().unwrap(),
+        "--fast",
+        "--geojson",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("add [origin] with lat and lon"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!out.exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
