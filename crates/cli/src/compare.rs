@@ -2,7 +2,7 @@
 //! docs give the study TOML): prints the planner table, the failed runs and one table per
 //! sweep; `--csv FILE` writes one row per run; `--svg DIR` draws, per map, the first seed's
 //! paths of every planner, and per map and sweep the mean time, mean length and success
-//! rate against the swept parameter.
+//! rate against the swept parameter; `--ompl-log FILE` writes OMPL benchmark logs.
 //!
 //! A run that finds no path is data (a failure in the success rate), not an error: the
 //! command exits 0 once the study ran, 2 for bad input.
@@ -10,7 +10,9 @@
 use crate::exit::{Outcome, bad_input};
 use anyhow::Context;
 use clap::Args;
-use perform::study::{Study, StudySpec, figures, tables, write_csv, write_figures};
+use perform::study::{
+    OmplLogInfo, Study, StudySpec, figures, tables, write_csv, write_figures, write_ompl_logs,
+};
 use std::path::PathBuf;
 
 /// Arguments of `perform-cli compare`.
@@ -27,6 +29,11 @@ pub struct CompareArgs {
     /// Write SVG figures (paths per map, sweep charts) into this directory.
     #[arg(long, value_name = "DIR")]
     pub svg: Option<PathBuf>,
+    /// Write OMPL benchmark logs (the format `ompl_benchmark_statistics.py` reads into
+    /// Planner Arena's database): this file for a one-map study, else one per map,
+    /// FILE's stem with `-N-MAP` added.
+    #[arg(long, value_name = "FILE")]
+    pub ompl_log: Option<PathBuf>,
     /// Override the study's number of seeds.
     #[arg(long, value_name = "N")]
     pub seeds: Option<u64>,
@@ -45,13 +52,22 @@ pub fn run(args: CompareArgs) -> Outcome {
             .with_context(|| format!("cannot create {}", dir.display()))
             .map_err(bad_input)?;
     }
+    let started = std::time::SystemTime::now();
     let results = study.run().map_err(bad_input)?;
+    let elapsed = started.elapsed().unwrap_or_default().as_secs_f64();
     print!("{}", tables(&study, &results));
     if let Some(dir) = &args.svg {
         write_figures(dir, &figures(&study, &results)).map_err(bad_input)?;
     }
     if let Some(path) = &args.csv {
         write_csv(path, &results).map_err(bad_input)?;
+    }
+    if let Some(path) = &args.ompl_log {
+        let memory_mb = (grid::Limits::DEFAULT.max_memory >> 20) as f64;
+        let info = OmplLogInfo::here(started, elapsed, memory_mb);
+        for p in write_ompl_logs(path, &study, &results, &info).map_err(bad_input)? {
+            eprintln!("wrote {}", p.display());
+        }
     }
     Ok(())
 }

@@ -3,6 +3,8 @@
 use crate::exit::{Outcome, bad_input, evaluation};
 use clap::Args;
 use perform::alog::AlogTrackOptions;
+use perform::formats::ReadOptions;
+use perform::formats::ros2::{BagOptions, TimeSource};
 use perform::{MetricValue, Scenario};
 use std::path::PathBuf;
 
@@ -10,8 +12,9 @@ use std::path::PathBuf;
 #[derive(Debug, Args)]
 pub struct ScoreArgs {
     /// The log: a vehicle-sim CSV (columns t, x, y, heading_rad or heading_compass_deg,
-    /// speed, and optionally battery, ...), a MOOS-IvP `.alog`, or NMEA 0183 (`.nmea`,
-    /// `.log`; needs the scenario's `[origin]`).
+    /// speed, and optionally battery, ...), a MOOS-IvP `.alog`, NMEA 0183 (`.nmea`,
+    /// `.log`; needs the scenario's `[origin]`), or a ROS 2 bag (an `.mcap` file or a
+    /// rosbag2 directory with its metadata.yaml).
     pub log: PathBuf,
     /// The scenario whose task (or objective) to score the log as.
     #[arg(long)]
@@ -39,22 +42,58 @@ pub struct ScoreArgs {
     /// .moos file's LatOrigin/LongOrigin).
     #[arg(long)]
     pub geodetic: bool,
+    /// For a ROS 2 bag: the nav_msgs/msg/Odometry or geometry_msgs/msg/PoseStamped topic
+    /// to read. By default the bag's only Odometry topic, else its only PoseStamped topic.
+    #[arg(long, value_name = "NAME")]
+    pub topic: Option<String>,
+    /// For a ROS 2 bag: times from the MCAP log time (when the recorder received each
+    /// message) instead of the message header stamp.
+    #[arg(long)]
+    pub log_time: bool,
     /// Print the result as JSON.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub limits: crate::limits::LimitArgs,
 }
 
 /// Runs `score`.
 pub fn run(args: ScoreArgs) -> Outcome {
-    let scenario = Scenario::load(&args.scenario).map_err(bad_input)?;
-    let options = AlogTrackOptions {
-        vehicle: args.vehicle.clone(),
-        battery_variable: args.battery_variable.clone(),
-        battery_full: args.battery_full,
+    let limits = args.limits.limits();
+    let scenario = Scenario::load_with(&args.scenario, &limits).map_err(bad_input)?;
+    let options = ReadOptions {
+        origin: scenario.origin.as_ref(),
+        alog: AlogTrackOptions {
+            vehicle: args.vehicle.clone(),
+            battery_variable: args.battery_variable.clone(),
+            battery_full: args.battery_full,
+        },
+        geodetic_alog: args.geodetic,
+        bag: BagOptions {
+            topic: args.topic.clone(),
+            log_time: args.log_time,
+        },
+        limits,
     };
-    let read =
-        perform::formats::read_track(&args.log, scenario.origin.as_ref(), &options, args.geodetic)
-            .map_err(bad_input)?;
+    let read = perform::formats::read_track(&args.log, &options).map_err(bad_input)?;
+    if let Some(b) = &read.bag {
+        eprintln!(
+            "{}: topic {} ({}), {} messages, times from the {}{}",
+            args.log.display(),
+            b.topic,
+            b.msg_type.name(),
+            b.messages,
+            match b.time {
+                TimeSource::HeaderStamp => "header stamps",
+                TimeSource::LogTime => "log times",
+            },
+            if b.out_of_order > 0 {
+                format!(" ({} out of order, sorted)", b.out_of_order)
+            } else {
+                String::new()
+            }
+        );
+    }
     if let Some(r) = read.nmea.as_ref().filter(|r| r.bad_count() > 0) {
         eprintln!("{}: {}", args.log.display(), r.summary());
         for b in &r.bad {
@@ -83,6 +122,7 @@ pub fn run(args: ScoreArgs) -> Outcome {
             },
             samples: track.len(),
             nmea: read.nmea.as_ref(),
+            bag: read.bag.as_ref(),
             scored: &scored,
         };
         println!(
@@ -130,6 +170,9 @@ struct ScoreReport<'a> {
     /// For an NMEA log: the sentences used and rejected.
     #[serde(skip_serializing_if = "Option::is_none")]
     nmea: Option<&'a perform::formats::nmea::NmeaReport>,
+    /// For a ROS 2 bag: the topic read and the bag's topics.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    bag: Option<&'a perform::formats::ros2::BagReport>,
     #[serde(flatten)]
     scored: &'a perform::LogScore,
 }

@@ -1,6 +1,9 @@
 //! Errors reading field-data formats.
 
+use super::cdr::MessageError;
+use super::topics::TopicList;
 use crate::PerformError;
+use grid::LimitError;
 use grid::geo::GeoError;
 use std::path::PathBuf;
 
@@ -44,6 +47,107 @@ pub enum FormatError {
         path: PathBuf,
         /// What was read and rejected.
         summary: String,
+    },
+    /// A log over one of the [`grid::Limits`] (file size, messages). Fix: raise the limit
+    /// with the flag the cause names, or cut the log.
+    #[error("{path} is over a limit")]
+    Limit {
+        /// The log.
+        path: PathBuf,
+        /// The limit and the value.
+        #[source]
+        source: LimitError,
+    },
+    /// A file MCAP's reader refuses: truncated (a recording cut off), corrupt, or chunks
+    /// compressed with zstd or lz4, which this build does not decompress. Fix: repair it
+    /// (`mcap recover`) or re-record it; decompress with `mcap compress --compression none`.
+    #[error("{path} cannot be read as MCAP")]
+    Mcap {
+        /// The file.
+        path: PathBuf,
+        /// The reader's error.
+        #[source]
+        source: mcap::McapError,
+    },
+    /// A rosbag2 directory's `metadata.yaml` that cannot be parsed or lacks
+    /// `rosbag2_bagfile_information.storage_identifier` or `relative_file_paths`.
+    #[error("{path}, line {line}, column {column}: {message}")]
+    BagMetadata {
+        /// The metadata file.
+        path: PathBuf,
+        /// 1-based line (0 if unknown).
+        line: usize,
+        /// 1-based column (0 if unknown).
+        column: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// A rosbag2 directory in another storage than MCAP. Fix: convert the bag
+    /// (`ros2 bag convert` with `storage_id: mcap`).
+    #[error("{path} is a rosbag2 in {storage:?} storage: only mcap bags are read")]
+    BagStorage {
+        /// The bag directory.
+        path: PathBuf,
+        /// Its `storage_identifier`.
+        storage: String,
+    },
+    /// `--topic` names a topic the bag does not have.
+    #[error("{path} has no topic {topic:?}; its topics: {topics}")]
+    UnknownTopic {
+        /// The bag.
+        path: PathBuf,
+        /// The topic asked for.
+        topic: String,
+        /// The bag's topics.
+        topics: TopicList,
+    },
+    /// The chosen topic's type or encoding is not one a track is read from.
+    #[error(
+        "{path}: topic {topic} is {msg_type} in {encoding}, not nav_msgs/msg/Odometry or geometry_msgs/msg/PoseStamped in cdr"
+    )]
+    UnsupportedTopic {
+        /// The bag.
+        path: PathBuf,
+        /// The topic.
+        topic: String,
+        /// Its schema name.
+        msg_type: String,
+        /// Its message encoding.
+        encoding: String,
+    },
+    /// More than one topic a track can be read from, and no `--topic`.
+    #[error(
+        "{path} has {count} topics a track can be read from; choose one with --topic: {topics}",
+        count = topics.0.len()
+    )]
+    AmbiguousTopic {
+        /// The bag.
+        path: PathBuf,
+        /// The candidates: odometry and pose topics.
+        topics: TopicList,
+    },
+    /// No odometry or pose topic in the bag.
+    #[error(
+        "{path} has no nav_msgs/msg/Odometry or geometry_msgs/msg/PoseStamped topic; its topics: {topics}"
+    )]
+    NoTrackTopic {
+        /// The bag.
+        path: PathBuf,
+        /// The bag's topics.
+        topics: TopicList,
+    },
+    /// A message of the chosen topic that cannot be decoded or holds a non-finite number.
+    #[error("{path}: message {index} of topic {topic}")]
+    BagMessage {
+        /// The bag file.
+        path: PathBuf,
+        /// The topic.
+        topic: String,
+        /// 1-based, among the topic's messages in file order.
+        index: usize,
+        /// What is wrong with it.
+        #[source]
+        source: MessageError,
     },
     /// A CSV or alog reader's error.
     #[error(transparent)]

@@ -8,7 +8,8 @@
 //! [`Study`] (maps loaded, every planner and parameter checked) -> [`Study::run`] ->
 //! [`StudyResults`] (one [`RunRecord`] per run, grouped into [`CaseResult`]s with their
 //! [`CaseSummary`]) -> [`tables`], [`csv_text`] / [`write_csv`], [`figures`] /
-//! [`write_figures`].
+//! [`write_figures`], [`ompl_log_text`] / [`write_ompl_logs`] (OMPL benchmark logs for
+//! Planner Arena).
 //!
 //! # Study TOML
 //!
@@ -67,6 +68,7 @@
 
 mod charts;
 mod csv;
+mod ompl;
 mod results;
 mod runner;
 mod spec;
@@ -74,6 +76,10 @@ mod table;
 
 pub use charts::{figures, write_figures};
 pub use csv::{CSV_HEADER, csv_text, write_csv};
+pub use ompl::{
+    OmplLogInfo, RUN_PROPERTIES, STATUS, ompl_log_paths, ompl_log_text, planner_name, status,
+    write_ompl_logs,
+};
 pub use results::{
     CaseResult, CaseSummary, RunRecord, Setting, Spread, StudyResults, SweepLine, SweepMap,
     SweepResult,

@@ -89,6 +89,10 @@ pub struct CaseResult {
     pub series: Option<Setting>,
     /// The sweep's swept parameter, if any.
     pub x: Option<Setting>,
+    /// Every parameter of the planner at the value its runs were built with (the
+    /// registry's default, overridden by the map's `[planners.NAME]` and the study's),
+    /// by name; without the per-run `seed`.
+    pub params: Vec<Setting>,
     /// One record per seed, in seed order.
     pub runs: Vec<RunRecord>,
 }

@@ -153,9 +153,32 @@ impl Case<'_> {
             label: self.label.to_string(),
             series: self.series.clone(),
             x: self.x.clone(),
+            params: settings(self.entry, &self.params),
             runs,
         }
     }
+}
+
+/// The planner's parameters: each default of `entry`, replaced by the value of `params`
+/// of the same name (read as the default's type, else kept as text), without `seed`.
+fn settings(entry: &PlannerEntry, params: &Params) -> Vec<Setting> {
+    let mut table = entry.defaults();
+    for (k, text) in params {
+        let typed = match table.get(k) {
+            Some(toml::Value::Integer(_)) => text.parse().ok().map(toml::Value::Integer),
+            Some(toml::Value::Float(_)) => text.parse().ok().map(toml::Value::Float),
+            Some(toml::Value::Boolean(_)) => text.parse().ok().map(toml::Value::Boolean),
+            _ => None,
+        };
+        table.insert(k.clone(), typed.unwrap_or_else(|| text.clone().into()));
+    }
+    let mut out: Vec<Setting> = table
+        .into_iter()
+        .filter(|(k, _)| k != "seed")
+        .map(|(name, value)| Setting { name, value })
+        .collect();
+    out.sort_by(|a, b| a.name.cmp(&b.name));
+    out
 }
 
 /// Planner parameters by name, as text (parsed by the registry as each default's type).
