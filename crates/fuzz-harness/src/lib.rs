@@ -31,7 +31,7 @@ pub const FUZZ_LIMITS: Limits = Limits {
 pub type Target = fn(&[u8]) -> bool;
 
 /// The targets, by name: the folder of each one's corpus under `fuzz/corpus/`.
-pub const TARGETS: [(&str, Target); 7] = [
+pub const TARGETS: [(&str, Target); 8] = [
     ("fis", fis),
     ("scenario", scenario),
     ("map_toml", map_toml),
@@ -39,6 +39,7 @@ pub const TARGETS: [(&str, Target); 7] = [
     ("ros_map", ros_map),
     ("csv_log", csv_log),
     ("alog", alog),
+    ("ros2_bag", ros2_bag),
 ];
 
 fn text(data: &[u8]) -> std::borrow::Cow<'_, str> {
@@ -126,4 +127,26 @@ pub fn alog(data: &[u8]) -> bool {
     };
     log.track(&perform::alog::AlogTrackOptions::default())
         .is_ok()
+}
+
+/// An MCAP file (a ROS 2 bag) read as a track: the default topic, or where the bag has
+/// several candidates, the first one the error lists.
+pub fn ros2_bag(data: &[u8]) -> bool {
+    use perform::formats::FormatError;
+    use perform::formats::ros2::{BagOptions, read_mcap};
+    let path = Path::new("fuzz.mcap");
+    match read_mcap(data, path, &BagOptions::default(), &FUZZ_LIMITS) {
+        Ok(read) => !read.track.is_empty(),
+        Err(FormatError::AmbiguousTopic { topics, .. }) => {
+            let Some(first) = topics.0.first() else {
+                return false;
+            };
+            let options = BagOptions {
+                topic: Some(first.name.clone()),
+                log_time: false,
+            };
+            read_mcap(data, path, &options, &FUZZ_LIMITS).is_ok()
+        }
+        Err(_) => false,
+    }
 }
