@@ -32,6 +32,17 @@
 //! Latitude and longitude become world metres through the scenario's `[origin]`
 //! ([`GeoFrame`], whose docs give the projection and its error); true headings become world
 //! yaw with [`GeoFrame::true_to_grid_yaw`].
+//!
+//! Grid north and true north: with `projection = "utm"` the frame's y axis is UTM grid
+//! north, which differs from true north by the meridian convergence (about
+//! Δlon·sin(lat) from the zone's central meridian: up to 2° at a zone's edge at 45° N), and
+//! `true_to_grid_yaw` adds it. With the tangent plane (the default) y is true north at the
+//! origin and no correction is made; at a point Δx metres east of the origin true north
+//! leans from y by about tan(lat)·Δx/R radians (R the Earth's radius): 0.05° at 5 km east at
+//! 45° N, 0.08° at 5 km at 60° N, within what a ship's heading sensor resolves. A magnetic
+//! HDG without a variation is not turned into a true heading (the deviation alone does not
+//! make one): its heading is not used, the sample falls back to the course over ground, and
+//! [`NmeaReport::hdg_without_variation`] counts it.
 
 use super::FormatError;
 use crate::{Track, TrackSample};
@@ -421,4 +432,78 @@ fn samples(
         });
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use grid::geo::Projection;
+
+    /// `body` framed as a sentence with its checksum (XOR of the bytes between `$` and `*`).
+    fn sentence(body: &str) -> String {
+        let sum = body.bytes().fold(0u8, |a, b| a ^ b);
+        format!("${body}*{sum:02X}")
+    }
+
+    /// The yaw of the one sample of an RMC fix (course 45 degrees) followed by `hdg`.
+    fn yaw_with(hdg: &str) -> (Real, NmeaReport) {
+        let frame = GeoFrame::new(43.8253, -70.3304, Projection::Tangent).unwrap();
+        let text = format!(
+            "{}\n{}\n",
+            sentence("GPRMC,120000.00,A,4349.5180,N,07019.8240,W,0.0,45.0,161226,,,A"),
+            sentence(hdg)
+        );
+        let read = parse(&text, Path::new("hdg.nmea"), &frame).unwrap();
+        assert_eq!(read.report.bad_count(), 0, "{:?}", read.report);
+        (read.track.samples()[0].yaw.unwrap(), read.report)
+    }
+
+    fn compass(yaw: Real) -> Real {
+        grid::yaw_to_compass_deg(yaw)
+    }
+
+    #[test]
+    fn hdg_with_variation_and_deviation_is_a_true_heading() {
+        // 100 magnetic, deviation 2 W, variation 5 E: 100 - 2 + 5 = 103 true.
+        let (yaw, report) = yaw_with("HCHDG,100.0,2.0,W,5.0,E");
+        assert!((compass(yaw) - 103.0).abs() < 1e-9, "{}", compass(yaw));
+        assert_eq!(report.hdg_without_variation, 0);
+        // Without a deviation: 100 + 5 = 105.
+        let (yaw, _) = yaw_with("HCHDG,100.0,,,5.0,E");
+        assert!((compass(yaw) - 105.0).abs() < 1e-9, "{}", compass(yaw));
+        // A west variation: 100 - 5 = 95.
+        let (yaw, _) = yaw_with("HCHDG,100.0,,,5.0,W");
+        assert!((compass(yaw) - 95.0).abs() < 1e-9, "{}", compass(yaw));
+    }
+
+    #[test]
+    fn hdg_without_variation_falls_back_to_the_course() {
+        for hdg in ["HCHDG,100.0,,,,", "HCHDG,100.0,2.0,E,,"] {
+            let (yaw, report) = yaw_with(hdg);
+            assert!(
+                (compass(yaw) - 45.0).abs() < 1e-9,
+                "{hdg}: {}",
+                compass(yaw)
+            );
+            assert_eq!(report.hdg_without_variation, 1, "{hdg}");
+        }
+    }
+
+    #[test]
+    fn tangent_north_leans_by_tan_lat_dx_over_r() {
+        // The documented figure against the frame itself: at 60 N, 5 km east of the origin,
+        // a step due north (in latitude) goes this far from the frame's y axis.
+        let frame = GeoFrame::new(60.0, 10.0, Projection::Tangent).unwrap();
+        let r = 6_371_000.0;
+        let dlon = (5000.0 / (r * 60.0_f64.to_radians().cos())).to_degrees();
+        let a = frame.to_local(60.0, 10.0 + dlon).unwrap();
+        let b = frame.to_local(60.001, 10.0 + dlon).unwrap();
+        let lean = (b.x - a.x).atan2(b.y - a.y).abs();
+        let predicted = 60.0_f64.to_radians().tan() * 5000.0 / r;
+        assert!(
+            (lean - predicted).abs() < 0.02 * predicted,
+            "{lean} vs {predicted}"
+        );
+        assert!(lean.to_degrees() < 0.1);
+    }
 }

@@ -4,8 +4,9 @@
 //! # What is read
 //!
 //! One topic of type `nav_msgs/msg/Odometry` (position, orientation, twist) or
-//! `geometry_msgs/msg/PoseStamped` (position, orientation) in CDR, decoded as
-//! [`decode`](super::cdr::decode) says. The topic is the one `--topic` names; without
+//! `geometry_msgs/msg/PoseStamped` (position, orientation) in plain CDR (little- or
+//! big-endian), decoded by the `cdr-encoding` crate into the `.msg` layouts field for field
+//! (the covariances are stepped over, not read). The topic is the one `--topic` names; without
 //! one, the bag's only Odometry topic, else its only PoseStamped topic, else an error
 //! listing every candidate with its type and message count
 //! ([`FormatError::AmbiguousTopic`]).
