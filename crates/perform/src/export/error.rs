@@ -26,9 +26,9 @@ pub enum ExportError {
         #[source]
         source: grid::geo::GeoError,
     },
-    /// A time that is negative, not finite or beyond 584 years, which MCAP's nanosecond
-    /// log times cannot hold.
-    #[error("time {t} s of {what} cannot be an MCAP log time (finite, 0 to 1.8e10 s)")]
+    /// A time that is negative, not finite or beyond [`crate::export::mcap::MAX_TIME`]
+    /// (136 years, the seconds a Foxglove timestamp holds).
+    #[error("time {t} s of {what} cannot be an MCAP log time (finite, 0 to 4294967295 s)")]
     InvalidTime {
         /// The time, s.
         t: f64,

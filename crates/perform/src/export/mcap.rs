@@ -309,7 +309,7 @@ pub fn write_mcap(path: &Path, scenario: &Scenario, run: &RunResult) -> Result<b
     };
     trajectory(&mut rec, &log.records)?;
     world(&mut rec, scenario, run, &scene)?;
-    events(&mut rec, run, &scene)?;
+    events(&mut rec, run, &scene, marker_size(scenario))?;
     scores(&mut rec, scenario, run)?;
     rec.write(path)?;
     Ok(true)
@@ -349,6 +349,15 @@ fn trajectory(rec: &mut Recording, records: &[LogRecord]) -> Result<(), ExportEr
     )
 }
 
+/// The diameter of start, goal and detection markers: 1/60 of the map's larger side (0.3 m
+/// in the 18 m tank), 1 m without a map.
+fn marker_size(scenario: &Scenario) -> Real {
+    scenario.map.as_ref().map_or(1.0, |m| {
+        let g = m.geometry();
+        Real::from(g.width().max(g.height())) * g.resolution() / 60.0
+    })
+}
+
 /// `/scene/planned_paths`, `/scene/obstacles/*` and `/map/grid`.
 fn world(
     rec: &mut Recording,
@@ -357,11 +366,7 @@ fn world(
     scene: &RunScene,
 ) -> Result<(), ExportError> {
     let t0 = rec.span.0;
-    // Markers sized to the map: 1/60 of its larger side (0.3 m in the 18 m tank).
-    let size = scenario.map.as_ref().map_or(1.0, |m| {
-        let g = m.geometry();
-        Real::from(g.width().max(g.height())) * g.resolution() / 60.0
-    });
+    let size = marker_size(scenario);
     let mut entities = Vec::new();
     for t in run.tasks.iter().filter(|t| t.planned_path.len() >= 2) {
         let pts: Vec<Point> = t
@@ -489,10 +494,14 @@ fn log_message(t: Real, level: log::Level, name: &str, message: String) -> Log {
 }
 
 /// `/events` and `/scene/detections`.
-fn events(rec: &mut Recording, run: &RunResult, scene: &RunScene) -> Result<(), ExportError> {
+fn events(
+    rec: &mut Recording,
+    run: &RunResult,
+    scene: &RunScene,
+    size: Real,
+) -> Result<(), ExportError> {
     let log_ch = rec.channel::<Log>("/events");
     let det_ch = rec.channel::<SceneUpdate>("/scene/detections");
-    let size = 0.4;
     let events = run.log.as_ref().map_or(&[][..], |l| &l.events[..]);
     for (k, e) in events.iter().enumerate() {
         let level = match e.kind {

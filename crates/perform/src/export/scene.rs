@@ -102,3 +102,35 @@ pub fn closed_ring(o: &Obstacle) -> Vec<Point> {
     }
     ring
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rings_are_closed_and_counter_clockwise() {
+        // Given clockwise: (0,0) (0,1) (1,1) (1,0); shoelace area -1, so reversed.
+        let cw = Obstacle::Polygon {
+            points: vec![[0.0, 0.0], [0.0, 1.0], [1.0, 1.0], [1.0, 0.0]],
+        };
+        let ring = closed_ring(&cw);
+        let expected = [[1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.0, 0.0], [1.0, 0.0]];
+        let got: Vec<[Real; 2]> = ring.iter().map(|p| [p.x, p.y]).collect();
+        assert_eq!(got, expected);
+        // A rectangle's outline is counter-clockwise already and kept as it is.
+        let r = Obstacle::Rectangle {
+            min: [0.0, 0.0],
+            max: [2.0, 1.0],
+        };
+        let got: Vec<[Real; 2]> = closed_ring(&r).iter().map(|p| [p.x, p.y]).collect();
+        assert_eq!(
+            got,
+            [[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0], [0.0, 0.0]]
+        );
+        let c = Obstacle::Circle {
+            center: [0.0, 0.0],
+            radius: 1.0,
+        };
+        assert_eq!(closed_ring(&c).len(), CIRCLE_POINTS + 1);
+    }
+}
