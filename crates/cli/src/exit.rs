@@ -1,4 +1,15 @@
 //! Mapping outcomes to exit codes and printing error chains.
+//!
+//! The codes every command shares:
+//!
+//! - **0**: done; for `run` and `verify`, every requirement met; for `report diff` of two
+//!   runs, nothing differs beyond the tolerance.
+//! - **1** ([`Failure::Evaluation`]): the input was good but the outcome is a failure - a run
+//!   failed ("N of M runs failed"), a requirement was not met ("requirements not met: N of M
+//!   requirement checks failed" from `run`, "N of M requirement checks not met" from
+//!   `verify`), two reports differ ("the reports differ: ...").
+//! - **2** ([`Failure::BadInput`]): a file that does not parse, an unknown name, a bad value.
+//! - **128 + signal** ([`Failure::Interrupted`]): 130 for SIGINT, 143 for SIGTERM.
 
 use std::process::ExitCode;
 

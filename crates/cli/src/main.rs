@@ -16,11 +16,14 @@ mod list;
 mod mission;
 mod plan;
 mod report;
+mod report_compare;
 mod run;
 mod run_checks;
 mod score;
 mod signals;
+mod sweep_html;
 mod sweeps;
+mod text_table;
 mod verify;
 
 use clap::{Parser, Subcommand};

@@ -12,22 +12,32 @@ use std::path::{Path, PathBuf};
 /// The `report` subcommands.
 #[derive(Debug, clap::Subcommand)]
 pub enum ReportCommand {
-    /// Roll a mission report's scoring tree up again with some task scores taken from other
-    /// reports (the tasks tested on their own) and compare with the mission as tested: the
-    /// difference and the percent difference 100 |a - b| / ((a + b) / 2) (Table 8.5).
+    /// Compare reports. `diff A/report.json B/report.json`: two runs of a scenario, every
+    /// score and metric that changed by more than --tolerance (exit 1 when one did).
+    /// `diff MISSION/report.json --task TASK=REPORT...`: roll the mission's scoring tree up
+    /// again with task scores taken from other reports (the tasks tested on their own) and
+    /// compare with the mission as tested: the difference and the percent difference
+    /// 100 |a - b| / ((a + b) / 2) (Table 8.5).
     Diff(DiffArgs),
 }
 
 /// Arguments of `perform-cli report diff`.
 #[derive(Debug, clap::Args)]
 pub struct DiffArgs {
-    /// The mission's report.json.
+    /// The first report.json (with --task: the mission's).
     mission: PathBuf,
+    /// The second report.json: compare two runs (not with --task).
+    #[arg(conflicts_with = "tasks", required_unless_present = "tasks")]
+    other: Option<PathBuf>,
     /// `TASK=REPORT[:FROM]`: the mission's task TASK takes the score of task FROM (default
     /// TASK) of the same autonomy and instance in REPORT. Give one per task; tasks not
     /// named keep their own score.
-    #[arg(long = "task", value_name = "TASK=REPORT[:FROM]", required = true)]
+    #[arg(long = "task", value_name = "TASK=REPORT[:FROM]")]
     tasks: Vec<String>,
+    /// Two runs: the largest difference ignored (scores are on [0, 10]; metrics in their
+    /// units).
+    #[arg(long, default_value_t = 1e-9, value_parser = tolerance)]
+    tolerance: f64,
     /// Print the rows as JSON.
     #[arg(long)]
     json: bool,
@@ -36,7 +46,15 @@ pub struct DiffArgs {
 /// Runs a `report` subcommand.
 pub fn run(cmd: ReportCommand) -> Outcome {
     match cmd {
-        ReportCommand::Diff(args) => diff(&args).map_err(bad_input),
+        ReportCommand::Diff(args) => match &args.other {
+            Some(other) => {
+                let a = read_report(&args.mission).map_err(bad_input)?;
+                let b = read_report(other).map_err(bad_input)?;
+                let (json, tol) = (args.json, args.tolerance);
+                crate::report_compare::diff(&args.mission, &a, other, &b, tol, json)
+            }
+            None => diff(&args).map_err(bad_input),
+        },
     }
 }
 
@@ -61,6 +79,14 @@ struct Row {
 pub fn percent_difference(a: f64, b: f64) -> Option<f64> {
     let mean = (a + b) / 2.0;
     (mean > 0.0).then(|| 100.0 * (a - b).abs() / mean)
+}
+
+/// A `--tolerance`: a finite number at least 0.
+fn tolerance(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(t) if t.is_finite() && t >= 0.0 => Ok(t),
+        _ => Err(format!("{s:?} is not a finite number at least 0")),
+    }
 }
 
 fn read_report(path: &Path) -> anyhow::Result<Value> {

@@ -43,7 +43,7 @@ pub fn table(checks: &[Check]) -> String {
             ]
         })
         .collect();
-    crate::run::table(&header, &rows)
+    crate::text_table::table(&header, &rows)
 }
 
 /// Checks the scenario's requirements on `set`: prints the table (to stderr when stdout
@@ -51,7 +51,7 @@ pub fn table(checks: &[Check]) -> String {
 /// when one is not met. A scenario without requirements passes (and `--junit` writes an
 /// empty suite).
 pub fn check(scenario: &Scenario, set: &RunSet, args: &RunReportArgs, json: bool) -> Outcome {
-    let checks = requirements::check_run_set(scenario, set).map_err(evaluation)?;
+    let checks = perform::report::check_run_set(scenario, set).map_err(evaluation)?;
     if !checks.is_empty() {
         let text = format!("\nrequirements\n{}", table(&checks));
         if json {

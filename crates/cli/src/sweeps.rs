@@ -84,6 +84,10 @@ enum SweepCommand {
         /// Also write report.json.
         #[arg(long)]
         json: bool,
+        /// Also write report.html: every table and figure of the report on one
+        /// self-contained page (opens offline).
+        #[arg(long)]
+        html: bool,
     },
     /// Points where two sweeps differ beyond their intervals.
     Diff {
@@ -115,8 +119,16 @@ pub fn run(args: SweepArgs) -> Outcome {
             );
             Ok(())
         }
-        Some(SweepCommand::Report { db, out, json }) => {
-            let (report, files) = campaign::report(&db, &out, json).map_err(bad_input)?;
+        Some(SweepCommand::Report {
+            db,
+            out,
+            json,
+            html,
+        }) => {
+            let (report, mut files) = campaign::report(&db, &out, json).map_err(bad_input)?;
+            if html {
+                files.push(crate::sweep_html::write(&report, &files, &out).map_err(bad_input)?);
+            }
             print!("{}", report.summary_text());
             println!("wrote {} file(s) to {}", files.len(), out.display());
             Ok(())

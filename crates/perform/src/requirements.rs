@@ -6,8 +6,8 @@
 //! requirement and run; [`junit`] writes the checks as JUnit XML, one test case each.
 //!
 //! Requirements come from a scenario's `[[requirements]]` (checked with the scenario, see
-//! [`crate::scenario`]) or from a file of their own ([`parse_requirements`], the file
-//! `perform-cli verify` reads). Both use the same keys:
+//! [`crate::scenario`], and on its runs by [`crate::report::check_run_set`]) or from a file
+//! of their own ([`parse_requirements`], the file `perform-cli verify` reads). Both use the same keys:
 //!
 //! ```toml
 //! [[requirements]]
@@ -363,24 +363,6 @@ pub fn check(
         }
     }
     Ok(out)
-}
-
-/// The scenario's requirements checked on the run set `set` (see [`check`]); the items
-/// known are the scenario's tasks and objectives, which the scenario loader checked.
-///
-/// # Errors
-/// As [`check`]; [`RequirementError::Report`] if the set cannot be serialised.
-pub fn check_run_set(
-    scenario: &crate::Scenario,
-    set: &crate::RunSet,
-) -> Result<Vec<Check>, RequirementError> {
-    let report = serde_json::to_value(set).map_err(RequirementError::Report)?;
-    let runs = report["runs"].as_array().cloned().unwrap_or_default();
-    let known: Vec<String> = std::iter::once("mission".to_string())
-        .chain(scenario.tasks.iter().map(|t| t.item.name.clone()))
-        .chain(scenario.objectives.iter().map(|o| o.item.name.clone()))
-        .collect();
-    check(&runs, &scenario.requirements, &known)
 }
 
 /// Text escaped for an XML attribute or element.

@@ -1,7 +1,9 @@
 //! The optional files of an output directory: a PNG beside every SVG figure and
 //! `report.html`, written into the staged directory with the rest.
 
-use super::{Figure, WriteOptions, html, svg_to_png};
+use super::checks::check_run_set;
+use super::{WriteOptions, html, svg_to_png};
+use crate::figures::Figure;
 use crate::result::RunSet;
 use crate::{PerformError, Scenario};
 use std::path::{Path, PathBuf};
@@ -32,7 +34,7 @@ pub(super) fn write(
     if options.html {
         // The scenario was checked when loaded: its requirements name its own items and
         // autonomies, so checking them cannot fail but for a report that cannot be built.
-        let checks = crate::requirements::check_run_set(scenario, set)
+        let checks = check_run_set(scenario, set)
             .map_err(|e| io(dir.join("report.html"), std::io::Error::other(e)))?;
         let page = html::run_page(scenario, set, figures, &checks).render();
         let path = stage.join("report.html");

@@ -6,8 +6,8 @@
 //! [`HtmlPage`] is the page's model; a sweep's report (`perform-cli sweep report --html`)
 //! fills one too.
 
-use super::Figure;
 use crate::evaluate::ItemScore;
+use crate::figures::Figure;
 use crate::requirements::{Check, xml_escape};
 use crate::result::{RunResult, RunSet};
 use crate::{MetricValue, Scenario, Score};
@@ -259,7 +259,10 @@ fn run_tables(
                     rollup.rows.push(row);
                 }
                 let mut row: Vec<String> = label(r).into();
-                row.extend([format!("mission {}", scenario.mission.name()), "1".into()]);
+                row.extend([
+                    format!("mission {}", scenario.mission.name()),
+                    "1.000".into(),
+                ]);
                 row.extend(fmt_score(m));
                 rollup.rows.push(row);
             }

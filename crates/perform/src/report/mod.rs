@@ -70,7 +70,9 @@ mod png;
 mod schema;
 mod staged;
 mod extras;
+mod checks;
 
+pub use checks::check_run_set;
 pub use png::{MAX_PNG_SIDE, PngError, svg_to_png};
 pub use schema::schema;
 pub use staged::{OUTPUT_ENTRIES, StagedDir};

@@ -79,43 +79,58 @@ pub(super) fn did_you_mean<'a>(name: &str, known: &'a [String]) -> Option<&'a st
     let limit = (name.chars().count() / 3).max(1);
     known
         .iter()
-        .map(|k| (levenshtein(&name.to_lowercase(), &k.to_lowercase()), k))
+        .map(|k| (edit_distance(&name.to_lowercase(), &k.to_lowercase()), k))
         .filter(|(d, _)| *d <= limit)
         .min_by_key(|(d, _)| *d)
         .map(|(_, k)| k.as_str())
 }
 
-/// Edit distance (insertions, deletions, substitutions) between `a` and `b`.
-fn levenshtein(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut diagonal = row[0];
-        row[0] = i + 1;
-        for (j, cb) in b.iter().enumerate() {
-            let above = row[j + 1];
-            row[j + 1] = (above + 1)
-                .min(row[j] + 1)
-                .min(diagonal + usize::from(ca != *cb));
-            diagonal = above;
+/// Edit distance between `a` and `b` counting insertions, deletions, substitutions and
+/// swaps of two neighbouring characters as one edit each (the optimal string alignment
+/// distance: "PMR" is one edit from "PRM").
+fn edit_distance(a: &str, b: &str) -> usize {
+    let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
+    // d[i][j]: the distance between a[..i] and b[..j].
+    let mut d = vec![vec![0usize; b.len() + 1]; a.len() + 1];
+    for (i, row) in d.iter_mut().enumerate() {
+        row[0] = i;
+    }
+    for (j, cell) in d[0].iter_mut().enumerate() {
+        *cell = j;
+    }
+    for i in 1..=a.len() {
+        for j in 1..=b.len() {
+            let cost = usize::from(a[i - 1] != b[j - 1]);
+            let mut best = (d[i - 1][j] + 1)
+                .min(d[i][j - 1] + 1)
+                .min(d[i - 1][j - 1] + cost);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                best = best.min(d[i - 2][j - 2] + 1);
+            }
+            d[i][j] = best;
         }
     }
-    row[b.len()]
+    d[a.len()][b.len()]
 }
 
 #[cfg(test)]
 mod tests {
-    use super::{did_you_mean, levenshtein};
+    use super::{did_you_mean, edit_distance};
 
     #[test]
     fn edit_distances_and_suggestions() {
-        // kitten -> sitting: k->s, e->i, +g (the textbook example).
-        assert_eq!(levenshtein("kitten", "sitting"), 3);
-        assert_eq!(levenshtein("", "abc"), 3);
-        assert_eq!(levenshtein("transit", "transit"), 0);
+        // kitten -> sitting: k->s, e->i, +g (the textbook example); ca -> abc is 3 with
+        // swaps counted once and no substring edited twice (OSA, not full Damerau's 2).
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
+        assert_eq!(edit_distance("", "abc"), 3);
+        assert_eq!(edit_distance("transit", "transit"), 0);
+        assert_eq!(edit_distance("pmr", "prm"), 1);
+        assert_eq!(edit_distance("ca", "abc"), 3);
         let known = vec!["mission".to_string(), "transit".to_string()];
         assert_eq!(did_you_mean("transt", &known), Some("transit"));
         assert_eq!(did_you_mean("Mission", &known), Some("mission"));
         assert_eq!(did_you_mean("survey", &known), None);
+        let autonomies = vec!["PFM/A*".to_string(), "PRM".to_string()];
+        assert_eq!(did_you_mean("PMR", &autonomies), Some("PRM"));
     }
 }
