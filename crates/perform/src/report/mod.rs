@@ -65,12 +65,12 @@
 //! sweeps) go through [`write_atomically`]: a temporary name in their directory, renamed
 //! into place, so each appears complete or not at all.
 
+mod checks;
+mod extras;
 pub mod html;
 mod png;
 mod schema;
 mod staged;
-mod extras;
-mod checks;
 
 pub use checks::check_run_set;
 pub use png::{MAX_PNG_SIDE, PngError, svg_to_png};
@@ -331,7 +331,9 @@ pub fn write_outputs(
     }
     if options.geojson {
         let text = crate::export::geojson(scenario, set)?;
-        files.exports.push(write(crate::export::GEOJSON_NAME, &text)?);
+        files
+            .exports
+            .push(write(crate::export::GEOJSON_NAME, &text)?);
     }
     files.report = write("report.json", &report_json(set)?)?;
     interrupted()?;
