@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, anyhow};
 use clap::{Args, ValueEnum};
+use grid::plot::Swatch;
 use it2fuzzy::encode::{
     self, EncodeParams, EncodedWord, Method, SIMILARITY_THRESHOLD, Scale, Survey,
 };
@@ -345,9 +346,9 @@ fn fou_figure(args: &EncodeArgs, method: Method, words: &[&EncodedWord], scale: 
     let mut y = 0.0;
     let mut width: f64 = 0.0;
     for mut p in panels {
-        if let Some(entry) = p.legend.first_mut() {
-            let pad = widest.saturating_sub(entry.0.chars().count());
-            entry.0.push_str(&" ".repeat(pad));
+        if let Some(entry) = p.legend.entries.first_mut() {
+            let pad = widest.saturating_sub(entry.label.chars().count());
+            entry.label.push_str(&" ".repeat(pad));
         }
         let h = p.h;
         let svg = p.render();
@@ -387,7 +388,7 @@ fn fou_panel(title: &str, words: &[&EncodedWord], scale: Scale) -> Chart {
         [scale.lo(), scale.hi()],
         [0.0, 1.05],
         &format!("value on the survey scale [{}, {}]", scale.lo(), scale.hi()),
-        "membership",
+        "membership grade (0-1)",
     );
     chart.h = chart
         .h
@@ -401,13 +402,9 @@ fn fou_panel(title: &str, words: &[&EncodedWord], scale: Scale) -> Chart {
         chart.band(&xs, &lower, &upper, &colour);
         chart.line(&xs, &upper, &colour, 1.5, false);
         chart.line(&xs, &lower, &colour, 1.0, true);
-        chart.legend.push((w.word.clone(), colour, false));
+        chart.legend.push(Swatch::Band { colour }, w.word.clone());
     }
-    chart
-        .legend
-        .push(("upper MF".into(), "#000000".into(), false));
-    chart
-        .legend
-        .push(("lower MF".into(), "#000000".into(), true));
+    chart.key("upper MF", "#000000", false);
+    chart.key("lower MF", "#000000", true);
     chart
 }

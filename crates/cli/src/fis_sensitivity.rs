@@ -4,6 +4,7 @@
 
 use crate::exit::{Outcome, bad_input};
 use anyhow::{Context, anyhow};
+use grid::plot::{MAX_SERIES, Swatch, chunks};
 use it2fuzzy::sensitivity::{
     Bandwidth, Fou, Member, MonteCarloConfig, Study, StudyConfig, largest_steps, run_study,
 };
@@ -351,22 +352,34 @@ fn figures(system: &System, study: &Study, units: &Units) -> Vec<(String, String
         let members: Vec<&Member> = study.members.iter().filter(|m| group(m) == g).collect();
         let input = &members[0].system.inputs()[study.probe.input];
         let [lo, hi] = input.domain();
-        let mut c = Chart::new(
-            &format!("{}: output against input, {g} FOU", system.name()),
-            [lo, hi],
-            [olo, ohi],
-            &units.input,
-            &units.output,
-        );
-        identity(&mut c);
-        for (k, m) in members.iter().enumerate() {
-            let colour = COLOURS[k % COLOURS.len()];
-            for (xs, ys) in runs(&m.curve) {
-                c.line(&xs, &ys, colour, 2.0, false);
+        // At most MAX_SERIES curves a chart: more members make numbered charts.
+        let parts = chunks(members.len(), MAX_SERIES);
+        for (p, range) in parts.iter().enumerate() {
+            let (name, of) = if parts.len() > 1 {
+                (
+                    format!("curve-{g}-{}.svg", p + 1),
+                    format!(" ({} of {})", p + 1, parts.len()),
+                )
+            } else {
+                (format!("curve-{g}.svg"), String::new())
+            };
+            let mut c = Chart::new(
+                &format!("{}: output against input, {g} FOU{of}", system.name()),
+                [lo, hi],
+                [olo, ohi],
+                &units.input,
+                &units.output,
+            );
+            identity(&mut c);
+            for (k, m) in members[range.clone()].iter().enumerate() {
+                let colour = COLOURS[k % COLOURS.len()];
+                for (xs, ys) in runs(&m.curve) {
+                    c.line(&xs, &ys, colour, 2.0, false);
+                }
+                c.key(&label(m), colour, false);
             }
-            c.legend.push((label(m), colour.into(), false));
+            out.push((name, c.render()));
         }
-        out.push((format!("curve-{g}.svg"), c.render()));
         if let Some(svg) = monte_carlo_figure(system, &members, g, units) {
             out.push((format!("monte-carlo-{g}.svg"), svg));
         }
@@ -392,8 +405,7 @@ fn identity(c: &mut Chart) {
     let hi = c.x[1].min(c.y[1]);
     if lo < hi {
         c.line(&[lo, hi], &[lo, hi], "#777777", 1.0, true);
-        c.legend
-            .push(("output = input".into(), "#777777".into(), true));
+        c.key("output = input", "#777777", true);
     }
 }
 
@@ -454,11 +466,14 @@ fn monte_carlo_figure(
             );
         }
         c.body = body;
-        c.legend.push((
+        c.legend.push(
+            Swatch::Disc {
+                fill: colour.into(),
+                stroke: None,
+                radius: 2.5,
+            },
             format!("{} (variance {:.4})", label(m), r.variance),
-            colour.into(),
-            false,
-        ));
+        );
     }
     Some(c.render())
 }
@@ -479,9 +494,13 @@ fn sets_figure(input: &Variable, label: &str, xlabel: &str) -> String {
         c.band(&xs, &s.lower, &s.upper, colour);
         c.line(&xs, &s.upper, colour, 1.5, false);
         c.line(&xs, &s.lower, colour, 1.0, true);
-        c.legend.push((s.name.clone(), colour.into(), false));
+        c.legend.push(
+            Swatch::Band {
+                colour: colour.into(),
+            },
+            s.name.clone(),
+        );
     }
-    c.legend
-        .push(("lower MF (dashed)".into(), "#777777".into(), true));
+    c.key("lower MF (dashed)", "#777777", true);
     c.render()
 }

@@ -94,7 +94,8 @@
 //! - Exact Euclidean distance transform in linear time (Felzenszwalb-Huttenlocher 2012) with
 //!   nearest obstacle, direction, bilinear sampling, gradient and path clearance.
 //! - Static + dynamic layers with revisions and change sets ([`layers`]).
-//! - Deterministic SVG figures ([`svg`]).
+//! - Deterministic SVG figures ([`svg`]) and the axes, ticks and legends every figure shares
+//!   ([`plot`]).
 #![deny(missing_docs)]
 
 mod checker;
@@ -106,6 +107,7 @@ pub mod geo;
 pub mod layers;
 mod limits;
 pub mod los;
+pub mod plot;
 pub mod map;
 mod map_file;
 mod math;

@@ -2,9 +2,15 @@
 //! report figures.
 //!
 //! [`SvgMap`] is a builder: start from the world area, add layers in drawing order, then
-//! [`SvgMap::render`] or [`SvgMap::save`]. World y points up; the drawing flips it. The same
-//! inputs always give the same bytes (coordinates are printed with fixed precision and
-//! attributes in sorted order), so drawings can be snapshot-tested.
+//! [`SvgMap::render`] or [`SvgMap::save`]. World y points up; the drawing flips it. The map
+//! sits in a frame with round ticks in metres on its left and bottom edges
+//! ([`crate::plot::axes`]); the legend, which every layer fills in as it is added (paths,
+//! inflated, true and unknown obstacles, start, goal, waypoints), and a scale bar sit in a
+//! column right of the frame, so they never cover the map or the title. Markers near an edge
+//! are moved inside the frame by at most their radius, so none is cut in half. Figures with
+//! more paths than [`crate::plot::MAX_SERIES`] are split into panels by
+//! [`SvgMap::facets`]. The same inputs always give the same bytes (coordinates are printed
+//! with fixed precision and attributes in sorted order), so drawings can be snapshot-tested.
 //!
 //! ```
 //! use grid::svg::{PathStyle, SvgMap};
@@ -21,18 +27,30 @@
 //! # Ok::<(), grid::GridError>(())
 //! ```
 
+mod render;
+
+use crate::plot::{Legend, Rect, Swatch};
 use crate::{
     CellState, GridError, GridGeometry, Map, Obstacle, OccupancyGrid, Point, Real, Vector,
 };
-use ::svg::Document;
-use ::svg::node::element::{
-    Circle, Definitions, Group, Line, Marker, Path, Polygon, Polyline, Rectangle, Text, Title,
-};
+use ::svg::node::element::{Circle, Group, Line, Path, Polygon, Polyline, Rectangle, Title};
 use std::path::Path as FsPath;
 
-/// Colours given to paths without one, in order.
-pub const PALETTE: [&str; 6] = [
-    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf",
+/// Left margin of a map drawing (y tick labels and the axis label), in pixels.
+const LEFT: Real = 70.0;
+/// Top margin (the title), in pixels.
+const TOP: Real = 36.0;
+/// Bottom margin (x tick labels and the axis label), in pixels.
+const BOTTOM: Real = 48.0;
+/// Radius of the start and goal markers, in pixels.
+const MARKER_R: Real = 6.0;
+/// The colour of unknown obstacles (outline and hatching).
+pub const UNKNOWN_COLOUR: &str = "#e6550d";
+
+/// Colours given to paths without one, in order: as many as a chart draws series
+/// ([`crate::plot::MAX_SERIES`]), so no two series of a chart share a colour.
+pub const PALETTE: [&str; crate::plot::MAX_SERIES] = [
+    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b", "#e377c2",
 ];
 
 /// How to draw a path.
@@ -85,10 +103,13 @@ pub struct SvgMap {
     max: Point,
     scale: Real,
     layers: Vec<Group>,
-    legend: Vec<(String, String, bool)>,
+    /// Markers, drawn over the layers and outside the clip.
+    markers: Vec<Group>,
+    legend: Legend,
     title: Option<String>,
     next_colour: usize,
     uses_arrows: bool,
+    uses_hatch: bool,
 }
 
 /// Fixed-precision number text: no exponent, no trailing zeros, "-0" folded to "0".
@@ -117,14 +138,17 @@ impl SvgMap {
             max,
             scale: 800.0 / longer,
             layers: Vec::new(),
-            legend: Vec::new(),
+            markers: Vec::new(),
+            legend: Legend::default(),
             title: None,
             next_colour: 0,
             uses_arrows: false,
+            uses_hatch: false,
         }
     }
 
-    /// Sets the scale in pixels per metre (default: 800 pixels on the longer side).
+    /// Sets the scale in pixels per metre (default: 800 pixels on the longer side). Call it
+    /// before adding layers: they are drawn at the scale set when they are added.
     pub fn scale(mut self, pixels_per_metre: Real) -> Self {
         if pixels_per_metre.is_finite() && pixels_per_metre > 0.0 {
             self.scale = pixels_per_metre;
@@ -138,23 +162,57 @@ impl SvgMap {
         self
     }
 
+    /// The map's frame in the drawing's pixels: the world area, right of the y axis and
+    /// under the title.
+    pub fn plot_rect(&self) -> Rect {
+        Rect {
+            x: LEFT,
+            y: TOP,
+            width: (self.max.x - self.min.x) * self.scale,
+            height: (self.max.y - self.min.y) * self.scale,
+        }
+    }
+
+    /// Adds a legend entry (kept once per label): a key for what the layers do not name
+    /// themselves, such as "planned path (dashed)".
+    pub fn key(mut self, swatch: Swatch, label: impl Into<String>) -> Self {
+        self.legend.push(swatch, label);
+        self
+    }
+
+    fn px(&self, wx: Real) -> Real {
+        LEFT + (wx - self.min.x) * self.scale
+    }
+
+    fn py(&self, wy: Real) -> Real {
+        TOP + (self.max.y - wy) * self.scale
+    }
+
     fn x(&self, wx: Real) -> String {
-        num((wx - self.min.x) * self.scale)
+        num(self.px(wx))
     }
 
     fn y(&self, wy: Real) -> String {
-        num((self.max.y - wy) * self.scale)
+        num(self.py(wy))
     }
 
     fn xy(&self, p: Point) -> String {
         format!("{},{}", self.x(p.x), self.y(p.y))
     }
 
-    fn cells(&self, grid: &OccupancyGrid, state: CellState, fill: &str, class: &str) -> Group {
+    /// The cells of `grid` in `state` as runs of rectangles, and whether there is any.
+    fn cells(
+        &self,
+        grid: &OccupancyGrid,
+        state: CellState,
+        fill: &str,
+        class: &str,
+    ) -> (Group, bool) {
         let g = grid.geometry();
         let (w, h) = (g.width() as usize, g.height() as usize);
         let r = g.resolution();
         let mut group = Group::new().set("class", class).set("fill", fill);
+        let mut any = false;
         // Horizontal runs of equal cells become one rectangle each.
         for y in 0..h {
             let row = &grid.states()[y * w..(y + 1) * w];
@@ -165,6 +223,7 @@ impl SvgMap {
                     continue;
                 }
                 let start = x;
+                any = true;
                 while x < w && row[x] == state {
                     x += 1;
                 }
@@ -178,34 +237,82 @@ impl SvgMap {
                 );
             }
         }
-        group
+        (group, any)
     }
 
     /// Draws the occupied cells of `grid` dark and its unknown cells grey (the true
     /// obstacles of a raster map).
     pub fn grid(mut self, grid: &OccupancyGrid) -> Self {
-        let occupied = self.cells(grid, CellState::Occupied, "#333333", "occupied");
-        let unknown = self.cells(grid, CellState::Unknown, "#aaaaaa", "unknown");
+        let (occupied, any_occupied) = self.cells(grid, CellState::Occupied, "#333333", "occupied");
+        let (unknown, any_unknown) = self.cells(grid, CellState::Unknown, "#aaaaaa", "unknown");
         self.layers.push(unknown);
         self.layers.push(occupied);
+        if any_occupied {
+            self.legend.push(fill("#333333", None), "obstacle");
+        }
+        if any_unknown {
+            self.legend.push(fill("#aaaaaa", None), "unknown cell");
+        }
         self
     }
 
     /// Draws the occupied cells of a planning grid in a light colour: the inflated
     /// obstacles (buffer and vehicle radius).
     pub fn inflated(mut self, grid: &OccupancyGrid) -> Self {
-        let layer = self.cells(grid, CellState::Occupied, "#f4c2c2", "inflated");
+        let (layer, any) = self.cells(grid, CellState::Occupied, "#f4c2c2", "inflated");
         self.layers.push(layer);
+        if any {
+            self.legend
+                .push(fill("#f4c2c2", None), "inflated obstacle (safety margin)");
+        }
         self
     }
 
     /// Draws obstacle shapes, filled dark with an outline.
     pub fn obstacles(mut self, obstacles: &[Obstacle]) -> Self {
-        let mut group = Group::new()
+        let group = Group::new()
             .set("class", "obstacles")
             .set("fill", "#555555")
             .set("stroke", "#111111")
             .set("stroke-width", 1);
+        let group = self.shapes(group, obstacles);
+        self.layers.push(group);
+        if !obstacles.is_empty() {
+            self.legend
+                .push(fill("#555555", Some("#111111")), "obstacle");
+        }
+        self
+    }
+
+    /// Draws obstacles the vehicle does not know in advance (found while it runs): hatched
+    /// in [`UNKNOWN_COLOUR`] with a thick dashed outline, over everything drawn before, so
+    /// they stand out from the known ones.
+    pub fn unknown_obstacles(mut self, obstacles: &[Obstacle]) -> Self {
+        if obstacles.is_empty() {
+            return self;
+        }
+        let group = Group::new()
+            .set("class", "unknown-obstacles")
+            .set("fill", "url(#unknown-hatch)")
+            .set("stroke", UNKNOWN_COLOUR)
+            .set("stroke-width", 2.5)
+            .set("stroke-dasharray", "7 3");
+        let group = self.shapes(group, obstacles);
+        self.layers.push(group);
+        self.uses_hatch = true;
+        self.legend.push(
+            Swatch::Fill {
+                fill: "url(#unknown-hatch)".into(),
+                stroke: Some(UNKNOWN_COLOUR.into()),
+                dashed: true,
+            },
+            "unknown obstacle (not in the map)",
+        );
+        self
+    }
+
+    /// `obstacles` as circles and polygons added to `group`.
+    fn shapes(&self, mut group: Group, obstacles: &[Obstacle]) -> Group {
         for o in obstacles {
             group = match o {
                 // A circle is drawn as one, not as its sampled outline.
@@ -226,8 +333,7 @@ impl SvgMap {
                 }
             };
         }
-        self.layers.push(group);
-        self
+        group
     }
 
     /// Draws a map: its inflated planning grid, its true obstacles (shapes, or the base
@@ -271,7 +377,7 @@ impl SvgMap {
         if let Some(label) = &style.label {
             group = group.add(Title::new(label.clone()));
             self.legend
-                .push((label.clone(), colour.clone(), style.dashed));
+                .push(Swatch::line(&colour, style.dashed), label.clone());
         }
         let mut line = Polyline::new()
             .set("fill", "none")
@@ -292,7 +398,15 @@ impl SvgMap {
             );
         }
         group = group.add(line);
-        if style.waypoints {
+        if style.waypoints && !pts.is_empty() {
+            self.legend.push(
+                Swatch::Disc {
+                    fill: "#555555".into(),
+                    stroke: None,
+                    radius: style.width * 1.2,
+                },
+                "waypoint",
+            );
             let mut dots = Group::new().set("fill", colour);
             for &p in &pts {
                 dots = dots.add(
@@ -315,6 +429,12 @@ impl SvgMap {
             if [a.x, a.y, b.x, b.y].iter().all(|v| v.is_finite()) {
                 d.push_str(&format!("M{}L{}", self.xy(*a), self.xy(*b)));
             }
+        }
+        if !d.is_empty() {
+            self.legend.push(
+                Swatch::line(colour, false),
+                "explored edge (tree or roadmap)",
+            );
         }
         self.layers.push(
             Group::new().set("class", "edges").add(
@@ -360,6 +480,8 @@ impl SvgMap {
             }
         }
         self.uses_arrows = true;
+        self.legend
+            .push(Swatch::line(colour, false), "field direction (arrows)");
         self.layers.push(group);
         self
     }
@@ -395,24 +517,57 @@ impl SvgMap {
     /// Marks the start: a green disc.
     pub fn start(mut self, p: Point) -> Self {
         let m = self.marker(p, "#2ca02c", "start");
-        self.layers.push(m);
+        self.markers.push(m);
+        self.legend.push(
+            Swatch::Disc {
+                fill: "#2ca02c".into(),
+                stroke: None,
+                radius: MARKER_R,
+            },
+            "start",
+        );
         self
     }
 
     /// Marks the goal: a red ring.
     pub fn goal(mut self, p: Point) -> Self {
         let m = self.marker(p, "#d62728", "goal");
-        self.layers.push(m);
+        self.markers.push(m);
+        self.legend.push(
+            Swatch::Ring {
+                colour: "#d62728".into(),
+            },
+            "goal",
+        );
         self
+    }
+
+    /// The pixel centre of a marker at `p`, moved inside the frame by at most its radius
+    /// (and the goal ring's half stroke), so a marker at a corner is drawn whole.
+    fn marker_centre(&self, p: Point) -> (Real, Real) {
+        let f = self.plot_rect();
+        let r = MARKER_R + 1.5;
+        let inside = |v: Real, lo: Real, hi: Real| {
+            if hi - lo >= 2.0 * r {
+                v.clamp(lo + r, hi - r)
+            } else {
+                (lo + hi) / 2.0
+            }
+        };
+        (
+            inside(self.px(p.x), f.x, f.right()),
+            inside(self.py(p.y), f.y, f.bottom()),
+        )
     }
 
     fn marker(&self, p: Point, colour: &str, class: &str) -> Group {
         let mut g = Group::new().set("class", class);
         if p.x.is_finite() && p.y.is_finite() {
+            let (cx, cy) = self.marker_centre(p);
             let c = Circle::new()
-                .set("cx", self.x(p.x))
-                .set("cy", self.y(p.y))
-                .set("r", 6);
+                .set("cx", num(cx))
+                .set("cy", num(cy))
+                .set("r", num(MARKER_R));
             g = g
                 .add(Title::new(class.to_string()))
                 .add(if class == "goal" {
@@ -426,91 +581,6 @@ impl SvgMap {
         g
     }
 
-    /// The SVG document as text.
-    pub fn render(&self) -> String {
-        let width = (self.max.x - self.min.x) * self.scale;
-        let height = (self.max.y - self.min.y) * self.scale;
-        let mut doc = Document::new()
-            .set("xmlns", "http://www.w3.org/2000/svg")
-            .set("width", num(width))
-            .set("height", num(height))
-            .set("viewBox", format!("0 0 {} {}", num(width), num(height)))
-            .set("font-family", "sans-serif")
-            .set("font-size", 12);
-        if let Some(t) = &self.title {
-            doc = doc.add(Title::new(t.clone()));
-        }
-        if self.uses_arrows {
-            doc = doc.add(
-                Definitions::new().add(
-                    Marker::new()
-                        .set("id", "arrowhead")
-                        .set("markerWidth", 6)
-                        .set("markerHeight", 6)
-                        .set("refX", 5)
-                        .set("refY", 3)
-                        .set("orient", "auto")
-                        .add(
-                            Polygon::new()
-                                .set("points", "0,0 6,3 0,6")
-                                .set("fill", "context-stroke"),
-                        ),
-                ),
-            );
-        }
-        doc = doc.add(
-            Rectangle::new()
-                .set("width", num(width))
-                .set("height", num(height))
-                .set("fill", "#ffffff")
-                .set("stroke", "#000000"),
-        );
-        for layer in &self.layers {
-            doc = doc.add(layer.clone());
-        }
-        if let Some(t) = &self.title {
-            doc = doc.add(
-                Text::new(t.clone())
-                    .set("x", num(width / 2.0))
-                    .set("y", 16)
-                    .set("text-anchor", "middle")
-                    .set("font-size", 14),
-            );
-        }
-        if !self.legend.is_empty() {
-            let rows = self.legend.len() as Real;
-            let mut legend = Group::new().set("class", "legend");
-            legend = legend.add(
-                Rectangle::new()
-                    .set("x", 8)
-                    .set("y", 8)
-                    .set("width", 150)
-                    .set("height", num(10.0 + 18.0 * rows))
-                    .set("fill", "#ffffff")
-                    .set("fill-opacity", 0.85)
-                    .set("stroke", "#888888"),
-            );
-            for (k, (label, colour, dashed)) in self.legend.iter().enumerate() {
-                let y = 22.0 + 18.0 * k as Real;
-                let mut l = Line::new()
-                    .set("x1", 14)
-                    .set("x2", 40)
-                    .set("y1", num(y - 4.0))
-                    .set("y2", num(y - 4.0))
-                    .set("stroke", colour.clone())
-                    .set("stroke-width", 2);
-                if *dashed {
-                    l = l.set("stroke-dasharray", "6 3");
-                }
-                legend = legend
-                    .add(l)
-                    .add(Text::new(label.clone()).set("x", 46).set("y", num(y)));
-            }
-            doc = doc.add(legend);
-        }
-        doc.to_string()
-    }
-
     /// Writes the drawing to `path`.
     ///
     /// # Errors
@@ -521,5 +591,14 @@ impl SvgMap {
             path: path.to_path_buf(),
             source,
         })
+    }
+}
+
+/// A legend swatch for a filled area.
+fn fill(colour: &str, stroke: Option<&str>) -> Swatch {
+    Swatch::Fill {
+        fill: colour.into(),
+        stroke: stroke.map(Into::into),
+        dashed: false,
     }
 }

@@ -13,6 +13,7 @@ mod los;
 mod map;
 mod movingai;
 mod obstacle_set;
+mod plot;
 mod ros;
 mod svg;
 mod toml_source;

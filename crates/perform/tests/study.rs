@@ -330,3 +330,92 @@ fn unknown_planners_parameters_and_endpoints_are_errors_before_any_run() {
         Err(PerformError::InvalidValue { .. })
     ));
 }
+
+/// The texts inside `<g class="legend">` groups of `svg`, and the number of groups of each
+/// class, read with the svg crate's parser.
+fn legend_and_classes(svg: &str) -> (Vec<String>, std::collections::BTreeMap<String, usize>) {
+    use svg::node::element::tag::Type;
+    use svg::parser::Event;
+    let (mut texts, mut classes) = (Vec::new(), std::collections::BTreeMap::new());
+    let mut stack: Vec<String> = Vec::new();
+    let mut in_text = false;
+    for event in svg::read(svg).unwrap() {
+        match event {
+            Event::Tag(name, kind, attrs) => {
+                let class = attrs.get("class").map(|c| c.to_string()).unwrap_or_default();
+                if name == "g" && kind != Type::End {
+                    *classes.entry(class.clone()).or_insert(0) += 1;
+                }
+                in_text = name == "text" && kind == Type::Start;
+                match kind {
+                    Type::Start => stack.push(class),
+                    Type::End => {
+                        stack.pop();
+                    }
+                    Type::Empty => {}
+                }
+            }
+            Event::Text(t) if in_text && stack.iter().any(|c| c == "legend") => {
+                texts.push(t.trim().to_string());
+            }
+            _ => {}
+        }
+    }
+    (texts, classes)
+}
+
+/// Issue 16, item 3: a sweep with nine lines is drawn as two charts of at most eight; a
+/// case where no seed succeeds is a cross, not a gap; every chart keys its error bars; the
+/// paths of 18 cases become panels of at most eight paths, each with its own legend.
+#[test]
+fn sweep_charts_cap_series_mark_failures_and_split_paths() {
+    let dir = maps_dir("figures");
+    let s = study(
+        &dir,
+        r#"
+seeds = 2
+maps = ["open.toml", "walled.toml"]
+[[sweeps]]
+planner = "astar"
+label = "A star"
+x = { name = "connectivity", values = [4, 8] }
+series = { name = "heuristic_weight", values = [1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7, 1.8] }
+"#,
+    );
+    let results = s.run().unwrap();
+    let figs = figures(&s, &results);
+    let names: Vec<&str> = figs.iter().map(|f| f.name.as_str()).collect();
+    for want in [
+        "open-a-star-connectivity-time-1.svg",
+        "open-a-star-connectivity-time-2.svg",
+        "walled-a-star-connectivity-length-1.svg",
+        "walled-a-star-connectivity-length-2.svg",
+        "open-a-star-connectivity-paths.svg",
+    ] {
+        assert!(names.contains(&want), "{want} not in {names:?}");
+    }
+    let svg_of = |n: &str| &figs.iter().find(|f| f.name == n).unwrap().svg;
+    // Nine lines cut 4 + 5 (chunks): the first chart has four lines, the second five.
+    for (name, lines) in [
+        ("open-a-star-connectivity-length-1.svg", 4),
+        ("open-a-star-connectivity-length-2.svg", 5),
+    ] {
+        let (legend, classes) = legend_and_classes(svg_of(name));
+        let series = legend.iter().filter(|t| t.starts_with("heuristic_weight")).count();
+        assert_eq!(series, lines, "{name}: {legend:?}");
+        assert!(legend.contains(&"one standard deviation over the seeds".to_string()));
+        // Every case succeeded on the open map: no cross, nothing keyed as failed.
+        assert_eq!(classes.get("failed"), None, "{name}");
+    }
+    // The walled map: no seed of any case finds a path, so every case of the chart is a
+    // cross: 4 lines x 2 values, and the legend says what a cross is.
+    let (legend, classes) = legend_and_classes(svg_of("walled-a-star-connectivity-length-1.svg"));
+    assert_eq!(classes.get("failed"), Some(&8));
+    assert!(legend.contains(&"no seed succeeded (no value)".to_string()), "{legend:?}");
+    // 18 first paths on the open map: three panels (6 each), each legend naming its six.
+    let (legend, classes) = legend_and_classes(svg_of("open-a-star-connectivity-paths.svg"));
+    assert_eq!(classes.get("panel"), Some(&3));
+    assert_eq!(classes.get("legend"), Some(&3));
+    let paths = legend.iter().filter(|t| t.starts_with("heuristic_weight")).count();
+    assert_eq!(paths, 18, "{legend:?}");
+}

@@ -37,9 +37,13 @@ fn assert_well_formed(svg: &str) {
     assert!(stack.is_empty(), "unclosed {stack:?}");
 }
 
-/// The text of every `<text class="tick" ...>` element.
+/// The numbers of the colour bar's `<text class="tick" ...>` elements.
 fn tick_labels(svg: &str) -> Vec<f64> {
-    svg.split("<text class=\"tick\"")
+    // The axes' tick labels carry the class too (grid::plot::axes, issue 16); the colour
+    // bar's are the ones inside its group.
+    let bar = &svg[svg.find("<g class=\"colour-bar\"").expect("a colour bar")..];
+    let bar = &bar[..bar.find("</g>").expect("the bar's group ends")];
+    bar.split("<text class=\"tick\"")
         .skip(1)
         .map(|s| {
             let body = &s[s.find('>').expect("tag ends") + 1..s.find("</text>").expect("closed")];

@@ -1,51 +1,13 @@
 //! The plot primitive of the figures: a chart with data coordinates, round ticks, axis
-//! labels and a legend in a margin of its own.
+//! labels and a legend in a margin of its own. The ticks, the frame and the legend are
+//! grid's [`grid::plot`] parts, which the map drawings and the sweep figures share.
 
+use grid::plot::{LabelPlacer, Legend, Rect, Swatch, axes, error_bar, segments};
 use svg::Document;
 use svg::node::element::{Group, Line, Polygon, Polyline, Rectangle, Text, Title};
 
-/// A coordinate or size as SVG text: two decimals at most, no trailing zeros, no `-0`.
-///
-/// ```
-/// use perform::figures::chart::num;
-/// assert_eq!(num(1.005_1), "1.01");
-/// assert_eq!(num(2.50), "2.5");
-/// assert_eq!(num(-0.001), "0");
-/// ```
-pub fn num(v: f64) -> String {
-    let s = format!("{v:.2}");
-    let s = s.trim_end_matches('0').trim_end_matches('.').to_string();
-    if s == "-0" { "0".into() } else { s }
-}
-
-/// "Nice" tick positions covering `[lo, hi]`: multiples of 1, 2, 2.5 or 5 times a power of
-/// ten, at most six steps; `[lo]` alone if the span is not positive and finite.
-///
-/// ```
-/// use perform::figures::chart::ticks;
-/// assert_eq!(ticks(0.0, 10.0), vec![0.0, 2.0, 4.0, 6.0, 8.0, 10.0]);
-/// ```
-pub fn ticks(lo: f64, hi: f64) -> Vec<f64> {
-    let span = hi - lo;
-    if !(span.is_finite() && span > 0.0) {
-        return vec![lo];
-    }
-    let raw = span / 5.0;
-    let mag = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 2.5, 5.0, 10.0]
-        .iter()
-        .map(|m| m * mag)
-        .find(|s| span / s <= 6.0)
-        .unwrap_or(10.0 * mag);
-    let first = (lo / step).ceil() * step;
-    let mut out = Vec::new();
-    let mut v = first;
-    while v <= hi + 1e-9 * span {
-        out.push(if v.abs() < 1e-12 * span { 0.0 } else { v });
-        v += step;
-    }
-    out
-}
+/// The shared number text and round ticks, re-exported for the charts' users.
+pub use grid::plot::{num, ticks};
 
 /// A plot area with data coordinates: the frame, round ticks, axis labels and title are
 /// drawn by [`Chart::render`]; what is added to `body` is drawn beneath them, in pixels (use
@@ -70,14 +32,27 @@ pub struct Chart {
     pub y: [f64; 2],
     /// The drawing, in pixels, beneath the frame.
     pub body: Group,
-    /// Legend entries: label, stroke colour, dashed; drawn in a right margin of their own.
-    pub legend: Vec<(String, String, bool)>,
+    /// The legend, drawn in a right margin of its own.
+    pub legend: Legend,
     /// The title, above the plot.
     pub title: String,
     /// The x axis label.
     pub xlabel: String,
     /// The y axis label.
     pub ylabel: String,
+    /// The boxes of the labels placed so far, which later labels avoid.
+    labels: Vec<Rect>,
+    /// The vertical lines' labels, placed at render.
+    pending: Vec<PendingLabel>,
+}
+
+/// A vertical line's label waiting for every line to be drawn.
+#[derive(Clone, Debug)]
+struct PendingLabel {
+    x: f64,
+    top: f64,
+    text: String,
+    colour: String,
 }
 
 impl Chart {
@@ -93,11 +68,72 @@ impl Chart {
             x,
             y,
             body: Group::new(),
-            legend: Vec::new(),
+            legend: Legend::default(),
             title: title.into(),
             xlabel: xlabel.into(),
             ylabel: ylabel.into(),
+            labels: Vec::new(),
+            pending: Vec::new(),
         }
+    }
+
+    /// The plot rectangle in pixels.
+    pub fn plot(&self) -> Rect {
+        Rect {
+            x: self.left,
+            y: self.top,
+            width: self.w - self.left - self.right,
+            height: self.h - self.top - self.bottom,
+        }
+    }
+
+    /// A legend entry: a plain line, dashed or solid.
+    pub fn key(&mut self, label: &str, colour: &str, dashed: bool) {
+        self.legend.push(Swatch::line(colour, dashed), label);
+    }
+
+    /// A placer for a new label inside the plot, aware of the labels placed before.
+    fn placer(&self) -> LabelPlacer {
+        let mut p = LabelPlacer::new(self.plot(), 11.0);
+        for r in &self.labels {
+            p.reserve(*r);
+        }
+        p
+    }
+
+    /// A label in `colour` at a placed position, remembered so later labels avoid it.
+    fn label(&mut self, placed: grid::plot::Placed, text: &str, colour: &str) {
+        self.labels.push(placed.rect);
+        let t = Text::new(text.to_string())
+            .set("class", "label")
+            .set("x", num(placed.x))
+            .set("y", num(placed.y))
+            .set("fill", colour)
+            .set("font-size", 11);
+        self.body = std::mem::take(&mut self.body).add(t);
+    }
+
+    /// A vertical error bar at data `x` from `lo` to `hi` with short caps.
+    pub fn error_bar(&mut self, x: f64, lo: f64, hi: f64, colour: &str) {
+        let (cx, a, b) = (self.px(x), self.py(lo), self.py(hi));
+        let g = Group::new().set("class", "error-bar");
+        let g = segments(g, &error_bar(cx, a, b), colour, 1.5);
+        self.body = std::mem::take(&mut self.body).add(g);
+    }
+
+    /// A cross at data `(x, y)`: a point without a value (every run failed), drawn where
+    /// the reader looks for it instead of left out.
+    pub fn cross(&mut self, x: f64, y: f64, colour: &str, title: &str) {
+        let (cx, cy) = (self.px(x), self.py(y));
+        let g = Group::new()
+            .set("class", "failed")
+            .add(Title::new(title.to_string()));
+        let cross = [
+            (cx - 5.0, cx + 5.0, cy - 5.0, cy + 5.0),
+            (cx - 5.0, cx + 5.0, cy + 5.0, cy - 5.0),
+        ];
+        let g = segments(g, &cross, colour, 2.0);
+        self.body = std::mem::take(&mut self.body).add(g);
     }
 
     /// The pixel column of data `x`.
@@ -134,6 +170,20 @@ impl Chart {
         self.body = std::mem::take(&mut self.body).add(l);
     }
 
+    /// A dot of radius 3 at each data point.
+    pub fn dots(&mut self, xs: &[f64], ys: &[f64], colour: &str) {
+        let mut g = Group::new().set("class", "points").set("fill", colour);
+        for (&x, &y) in xs.iter().zip(ys) {
+            g = g.add(
+                svg::node::element::Circle::new()
+                    .set("cx", num(self.px(x)))
+                    .set("cy", num(self.py(y)))
+                    .set("r", 3),
+            );
+        }
+        self.body = std::mem::take(&mut self.body).add(g);
+    }
+
     /// A shaded band (30% opaque) between `lower` and `upper` over `xs`.
     pub fn band(&mut self, xs: &[f64], lower: &[f64], upper: &[f64], colour: &str) {
         let mut pts: Vec<String> = xs
@@ -155,8 +205,9 @@ impl Chart {
         self.body = std::mem::take(&mut self.body).add(p);
     }
 
-    /// A vertical line with its label on text row `row` (0 = top), so close lines'
-    /// labels do not overlap.
+    /// A vertical line with its label near the top of the plot: on text row `row` (0 = top)
+    /// or the first row below it where the label overlaps no label placed before and stays
+    /// inside the plot (left of the line near the right edge).
     pub fn vline_row(&mut self, x: f64, colour: &str, dashed: bool, label: &str, row: usize) {
         let mut l = Line::new()
             .set("x1", num(self.px(x)))
@@ -168,14 +219,31 @@ impl Chart {
         if dashed {
             l = l.set("stroke-dasharray", "4 3");
         }
-        let t = Text::new(label.to_string())
-            .set("x", num(self.px(x) + 3.0))
-            .set("y", num(self.py(self.y[1]) + 12.0 + 13.0 * row as f64))
-            .set("fill", colour)
-            .set("font-size", 11);
-        self.body = std::mem::take(&mut self.body)
-            .add(l.add(Title::new(label.to_string())))
-            .add(t);
+        self.body = std::mem::take(&mut self.body).add(l.add(Title::new(label.to_string())));
+        // Labels are placed at render, once every line is known, so that none covers a line.
+        self.pending.push(PendingLabel {
+            x: self.px(x),
+            top: self.py(self.y[1]) + 13.0 + 13.0 * row as f64,
+            text: label.to_string(),
+            colour: colour.to_string(),
+        });
+    }
+
+    /// Places the vertical lines' labels: every line's pixel column is kept free first.
+    fn place_pending(&mut self) {
+        let plot = self.plot();
+        for p in &self.pending {
+            self.labels.push(Rect {
+                x: p.x - 1.0,
+                y: plot.y,
+                width: 2.0,
+                height: plot.height,
+            });
+        }
+        for p in std::mem::take(&mut self.pending) {
+            let placed = self.placer().below(p.x, p.top, &p.text);
+            self.label(placed, &p.text, &p.colour);
+        }
     }
 
     /// A diamond marker at a data point with its label beside it.
@@ -200,12 +268,16 @@ impl Chart {
             .set("stroke", "#ffffff")
             .set("stroke-width", 1)
             .add(Title::new(label.to_string()));
-        let t = Text::new(label.to_string())
-            .set("x", num(cx + 8.0))
-            .set("y", num(cy - 6.0))
-            .set("fill", "#000000")
-            .set("font-size", 11);
-        self.body = std::mem::take(&mut self.body).add(m).add(t);
+        self.body = std::mem::take(&mut self.body).add(m);
+        // The marker itself is kept free of labels too.
+        self.labels.push(Rect {
+            x: cx - 6.0,
+            y: cy - 6.0,
+            width: 12.0,
+            height: 12.0,
+        });
+        let placed = self.placer().beside(cx, cy, label);
+        self.label(placed, label, "#000000");
     }
 
     /// A filled rectangle between data corners `(x0, y0)` and `(x1, y1)`, half a pixel
@@ -223,144 +295,45 @@ impl Chart {
         self.body = std::mem::take(&mut self.body).add(r);
     }
 
-    /// The SVG document: white background, body, frame with ticks and labels, title, and the
-    /// legend (if any) in a right margin widened to fit it.
+    /// The SVG document: white background, body, frame with round ticks and labels, title,
+    /// and the legend (if any) right of the right margin (which may hold a colour bar), the
+    /// figure widened to fit it and made taller if the legend is taller than the figure.
     pub fn render(mut self) -> String {
-        if !self.legend.is_empty() {
-            // The legend sits in a right margin of its own.
-            let widest = self
-                .legend
-                .iter()
-                .map(|l| l.0.chars().count())
-                .max()
-                .unwrap_or(0) as f64;
-            let extra = 44.0 + 7.0 * widest;
-            self.w += extra;
-            self.right += extra;
+        self.place_pending();
+        // The legend goes right of whatever the right margin holds (a colour bar, say).
+        let plot = self.plot();
+        let legend_at = self.legend.frame(self.w - 8.0, plot.y);
+        if let Some(at) = legend_at {
+            self.w = at.right() + 12.0;
+            self.right = self.w - plot.right();
         }
+        let height = legend_at.map_or(self.h, |at| self.h.max(at.bottom() + 8.0));
         let mut doc = Document::new()
             .set("xmlns", "http://www.w3.org/2000/svg")
             .set("width", num(self.w))
-            .set("height", num(self.h))
-            .set("viewBox", format!("0 0 {} {}", num(self.w), num(self.h)))
+            .set("height", num(height))
+            .set("viewBox", format!("0 0 {} {}", num(self.w), num(height)))
             .set("font-family", "sans-serif")
             .set("font-size", 12)
             .add(Title::new(self.title.clone()))
             .add(
                 Rectangle::new()
                     .set("width", num(self.w))
-                    .set("height", num(self.h))
+                    .set("height", num(height))
                     .set("fill", "#ffffff"),
             );
-        let axes = self.axes();
-        let legend = (!self.legend.is_empty()).then(|| self.legend_group());
-        doc = doc.add(self.body).add(axes);
-        if let Some(g) = legend {
-            doc = doc.add(g);
+        let frame = axes(&plot, self.x, self.y, &self.xlabel, &self.ylabel, false);
+        let title = Text::new(self.title.clone())
+            .set("class", "title")
+            .set("x", num(self.w / 2.0))
+            .set("y", 22)
+            .set("text-anchor", "middle")
+            .set("font-size", 14);
+        doc = doc.add(self.body).add(frame).add(title);
+        if let Some(at) = legend_at {
+            doc = doc.add(self.legend.draw(&at));
         }
         doc.to_string()
-    }
-
-    /// The frame, ticks, axis labels and title.
-    fn axes(&self) -> Group {
-        let (x0, x1) = (self.px(self.x[0]), self.px(self.x[1]));
-        let (y0, y1) = (self.py(self.y[0]), self.py(self.y[1]));
-        let mut axes = Group::new().set("class", "axes");
-        axes = axes.add(
-            Rectangle::new()
-                .set("x", num(x0))
-                .set("y", num(y1))
-                .set("width", num(x1 - x0))
-                .set("height", num(y0 - y1))
-                .set("fill", "none")
-                .set("stroke", "#000000"),
-        );
-        for t in ticks(self.x[0], self.x[1]) {
-            let x = self.px(t);
-            axes = axes
-                .add(
-                    Line::new()
-                        .set("x1", num(x))
-                        .set("x2", num(x))
-                        .set("y1", num(y0))
-                        .set("y2", num(y0 + 5.0))
-                        .set("stroke", "#000000"),
-                )
-                .add(
-                    Text::new(num(t))
-                        .set("x", num(x))
-                        .set("y", num(y0 + 18.0))
-                        .set("text-anchor", "middle"),
-                );
-        }
-        for t in ticks(self.y[0], self.y[1]) {
-            let y = self.py(t);
-            axes = axes
-                .add(
-                    Line::new()
-                        .set("x1", num(x0 - 5.0))
-                        .set("x2", num(x0))
-                        .set("y1", num(y))
-                        .set("y2", num(y))
-                        .set("stroke", "#000000"),
-                )
-                .add(
-                    Text::new(num(t))
-                        .set("x", num(x0 - 8.0))
-                        .set("y", num(y + 4.0))
-                        .set("text-anchor", "end"),
-                );
-        }
-        axes = axes
-            .add(
-                Text::new(self.xlabel.clone())
-                    .set("x", num((x0 + x1) / 2.0))
-                    .set("y", num(self.h - 12.0))
-                    .set("text-anchor", "middle"),
-            )
-            .add(
-                Text::new(self.ylabel.clone())
-                    .set("x", 16)
-                    .set("y", num((y0 + y1) / 2.0))
-                    .set("text-anchor", "middle")
-                    .set(
-                        "transform",
-                        format!("rotate(-90 16 {})", num((y0 + y1) / 2.0)),
-                    ),
-            )
-            .add(
-                Text::new(self.title.clone())
-                    .set("x", num(self.w / 2.0))
-                    .set("y", 22)
-                    .set("text-anchor", "middle")
-                    .set("font-size", 14),
-            );
-        axes
-    }
-
-    /// The legend, in the right margin.
-    fn legend_group(&self) -> Group {
-        let mut g = Group::new().set("class", "legend");
-        for (k, (label, colour, dashed)) in self.legend.iter().enumerate() {
-            let y = self.top + 14.0 + 16.0 * k as f64;
-            let x = self.w - self.right + 12.0;
-            let mut l = Line::new()
-                .set("x1", num(x))
-                .set("x2", num(x + 22.0))
-                .set("y1", num(y - 4.0))
-                .set("y2", num(y - 4.0))
-                .set("stroke", colour.clone())
-                .set("stroke-width", 3);
-            if *dashed {
-                l = l.set("stroke-dasharray", "4 3");
-            }
-            g = g.add(l).add(
-                Text::new(label.clone())
-                    .set("x", num(x + 28.0))
-                    .set("y", num(y)),
-            );
-        }
-        g
     }
 }
 

@@ -9,6 +9,7 @@
 pub mod chart;
 
 use chart::{Chart, colour_map, num, ticks};
+use grid::plot::{MAX_SERIES, Swatch, chunks};
 
 use crate::evaluate::ItemScore;
 use crate::result::{RunResult, RunSet};
@@ -42,32 +43,70 @@ pub fn slug(s: &str) -> String {
     if t.is_empty() { "x".into() } else { t }
 }
 
-/// The map with every run's trajectory of one instance (and the first plan of each task
-/// dashed), unknown obstacles drawn in orange.
+/// The map with every run's trajectory of one instance (solid) and the first plan of each
+/// task (dashed), in one colour per run, the unknown obstacles hatched over the known ones,
+/// the start marked; with more runs than [`MAX_SERIES`], panels of at most that many runs
+/// sharing one legend.
 pub fn paths_figure(scenario: &Scenario, set: &RunSet, instance: u32) -> Option<Figure> {
     let map = scenario.map.as_ref()?;
-    let mut fig = SvgMap::new(map.geometry())
-        .title(format!("{}: paths (instance {instance})", scenario.name))
-        .map(map);
-    let unknown: Vec<_> = scenario
-        .obstacles
-        .iter()
-        .filter(|o| !o.known)
-        .map(|o| o.shape.clone())
-        .collect();
-    let known: Vec<_> = scenario
-        .obstacles
-        .iter()
-        .filter(|o| o.known)
-        .map(|o| o.shape.clone())
-        .collect();
-    fig = fig.obstacles(&known);
-    for (k, run) in set
-        .runs
-        .iter()
-        .filter(|r| r.instance == instance)
-        .enumerate()
-    {
+    let runs: Vec<&RunResult> = set.runs.iter().filter(|r| r.instance == instance).collect();
+    let title = format!("{}: paths (instance {instance})", scenario.name);
+    let groups = chunks(runs.len(), MAX_SERIES);
+    let svg = if groups.len() <= 1 {
+        paths_drawing(scenario, map, &runs, &title).render()
+    } else {
+        let panels: Vec<SvgMap> = groups
+            .iter()
+            .map(|g| {
+                let heading = format!("runs {} to {}", g.start + 1, g.end);
+                paths_drawing(scenario, map, &runs[g.clone()], &heading)
+            })
+            .collect();
+        SvgMap::panels(&title, &panels, 2)
+    };
+    Some(Figure {
+        name: format!("paths-{instance}.svg"),
+        svg,
+    })
+}
+
+/// One drawing of `runs` on the map: a colour per run (in [`PALETTE`] order).
+fn paths_drawing(scenario: &Scenario, map: &grid::Map, runs: &[&RunResult], title: &str) -> SvgMap {
+    // The map's area, widened to every trajectory and plan: a vehicle that leaves the map
+    // is drawn whole, not cut at the frame.
+    let (mut lo, mut hi) = map.geometry().bounds();
+    let points = runs.iter().flat_map(|r| {
+        let flown = r
+            .log
+            .iter()
+            .flat_map(|l| l.records.iter().map(|p| p.position()));
+        let planned = r
+            .tasks
+            .iter()
+            .flat_map(|t| t.planned_path.iter().map(|p| Point::new(p[0], p[1])));
+        flown.chain(planned)
+    });
+    for p in points.filter(|p| p.x.is_finite() && p.y.is_finite()) {
+        (lo.x, lo.y, hi.x, hi.y) = (lo.x.min(p.x), lo.y.min(p.y), hi.x.max(p.x), hi.y.max(p.y));
+    }
+    let (map_lo, map_hi) = map.geometry().bounds();
+    if (lo, hi) != (map_lo, map_hi) {
+        let pad = 0.02 * (hi.x - lo.x).max(hi.y - lo.y);
+        lo = Point::new(lo.x - pad, lo.y - pad);
+        hi = Point::new(hi.x + pad, hi.y + pad);
+    }
+    let mut fig = SvgMap::with_bounds(lo, hi).title(title).map(map);
+    let shapes = |known: bool| -> Vec<_> {
+        scenario
+            .obstacles
+            .iter()
+            .filter(|o| o.known == known)
+            .map(|o| o.shape.clone())
+            .collect()
+    };
+    fig = fig.obstacles(&shapes(true));
+    let (mut flown, mut planned) = (false, false);
+    for (k, run) in runs.iter().enumerate() {
         let colour = PALETTE[k % PALETTE.len()];
         if let Some(log) = &run.log {
             let pts: Vec<Point> = log.records.iter().map(|r| r.position()).collect();
@@ -76,6 +115,7 @@ pub fn paths_figure(scenario: &Scenario, set: &RunSet, instance: u32) -> Option<
                 ..PathStyle::labelled(run.autonomy.clone()).colour(colour)
             };
             fig = fig.path(&pts, &style);
+            flown = true;
         }
         for t in &run.tasks {
             if t.planned_path.len() >= 2 {
@@ -91,29 +131,25 @@ pub fn paths_figure(scenario: &Scenario, set: &RunSet, instance: u32) -> Option<
                     ..PathStyle::default().colour(colour)
                 };
                 fig = fig.path(&pts, &style);
+                planned = true;
             }
         }
     }
-    // Unknown obstacles last so they stand out (drawn as edges of their outline).
-    for o in &unknown {
-        let outline = o.outline(24);
-        let edges: Vec<[Point; 2]> = outline
-            .iter()
-            .zip(outline.iter().cycle().skip(1))
-            .map(|(a, b)| [*a, *b])
-            .collect();
-        fig = fig.edges(&edges, "#ff7f0e");
+    // Unknown obstacles last, hatched, so they stand out over the paths and the known ones.
+    fig = fig.unknown_obstacles(&shapes(false));
+    if flown {
+        fig = fig.key(Swatch::line("#666666", false), "trajectory (solid)");
     }
-    if let Some(first) = set.runs.iter().find(|r| r.instance == instance)
+    if planned {
+        fig = fig.key(Swatch::line("#666666", true), "planned path (dashed)");
+    }
+    if let Some(first) = runs.first()
         && let Some(log) = &first.log
         && let Some(r) = log.records.first()
     {
         fig = fig.start(r.position());
     }
-    Some(Figure {
-        name: format!("paths-{instance}.svg"),
-        svg: fig.render(),
-    })
+    fig
 }
 
 /// Every fuzzy-scored item of the scenario with its path of names, depth first.
@@ -179,8 +215,8 @@ pub fn input_figures(scenario: &Scenario, set: &RunSet) -> Vec<Figure> {
                 &format!("{path}: input {} (bound to {})", var.name(), b.metric),
                 dom,
                 [0.0, 1.05],
-                var.name(),
-                "membership",
+                &input_label(var.name(), b),
+                "membership grade (0-1)",
             );
             let (xs, sets) = var.sample_sets(401);
             for (k, s) in sets.iter().enumerate() {
@@ -188,21 +224,19 @@ pub fn input_figures(scenario: &Scenario, set: &RunSet) -> Vec<Figure> {
                 chart.band(&xs, &s.lower, &s.upper, colour);
                 chart.line(&xs, &s.upper, colour, 1.5, false);
                 chart.line(&xs, &s.lower, colour, 1.0, true);
-                chart
-                    .legend
-                    .push((s.name.clone(), colour.to_string(), false));
+                chart.legend.push(
+                    Swatch::Band {
+                        colour: colour.to_string(),
+                    },
+                    s.name.clone(),
+                );
             }
-            for (k, run) in set.runs.iter().enumerate() {
+            for run in &set.runs {
                 if let Some(v) = find_result(run, &path).and_then(|r| input_value(r, &b.input)) {
-                    chart.vline_row(
-                        v.clamp(dom[0], dom[1]),
-                        "#000000",
-                        true,
-                        &run.autonomy,
-                        k % 4,
-                    );
+                    chart.vline_row(v.clamp(dom[0], dom[1]), "#000000", true, &run.autonomy, 0);
                 }
             }
+            chart.key("a run's value (dashed)", "#000000", true);
             out.push(Figure {
                 name: format!("input-{}-{}.svg", slug(&path), slug(var.name())),
                 svg: chart.render(),
@@ -210,6 +244,33 @@ pub fn input_figures(scenario: &Scenario, set: &RunSet) -> Vec<Figure> {
         }
     }
     out
+}
+
+/// The x axis label of an input: the input, its metric and the metric's unit, e.g.
+/// `distance = total_distance (m)`; for a rescaled binding, the metric range that maps onto
+/// the input's domain.
+fn input_label(input: &str, b: &crate::scenario::InputBinding) -> String {
+    let unit = crate::Metric::from_name(&b.metric).map_or("", |m| m.unit());
+    let unit = if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" ({unit})")
+    };
+    match b.rescale {
+        Some([lo, hi]) => format!(
+            "{input}: {} from {} to {}{unit}, rescaled",
+            b.metric,
+            num(lo),
+            num(hi)
+        ),
+        None if input == b.metric => format!("{input}{unit}"),
+        None => format!("{input} = {}{unit}", b.metric),
+    }
+}
+
+/// The axis label of an output: its name and range, e.g. `score (0-10)`.
+fn output_label(name: &str, domain: [f64; 2]) -> String {
+    format!("{name} ({}-{})", num(domain[0]), num(domain[1]))
 }
 
 /// For each two-input fuzzy-scored item, the score surface as a heat map with each run's
@@ -267,10 +328,10 @@ fn surface_figure(
         ),
         xv.domain(),
         yv.domain(),
-        &format!("{} ({})", xv.name(), inputs[0].metric),
-        &format!("{} ({})", yv.name(), inputs[1].metric),
+        &input_label(xv.name(), &inputs[0]),
+        &input_label(yv.name(), &inputs[1]),
     );
-    chart.right = 90.0;
+    chart.right = 110.0;
     let n = surface.x.len();
     let half = |v: &[f64], i: usize| -> (f64, f64) {
         let lo = if i == 0 {
@@ -310,8 +371,14 @@ fn surface_figure(
             );
         }
     }
+    chart.legend.push(
+        Swatch::Diamond {
+            colour: "#d62728".into(),
+        },
+        "a run (autonomy, crisp score)",
+    );
     // Colour bar.
-    let bar_x = chart.w - 70.0;
+    let bar_x = chart.w - 90.0;
     let (top, bottom) = (chart.top, chart.h - chart.bottom);
     let mut bar = Group::new().set("class", "colour-bar");
     for k in 0..50 {
@@ -335,6 +402,19 @@ fn surface_figure(
                 .set("font-size", 11),
         );
     }
+    // The bar's label, rotated, right of its tick labels.
+    let (lx, ly) = (bar_x + 58.0, (top + bottom) / 2.0);
+    bar = bar.add(
+        Text::new(format!(
+            "crisp {}",
+            output_label(out_var.name(), [olo, ohi])
+        ))
+        .set("class", "axis-label")
+        .set("x", num(lx))
+        .set("y", num(ly))
+        .set("text-anchor", "middle")
+        .set("transform", format!("rotate(-90 {} {})", num(lx), num(ly))),
+    );
     chart.body = std::mem::take(&mut chart.body).add(bar);
     Ok(Figure {
         name: format!("surface-{}.svg", slug(path)),
@@ -362,8 +442,8 @@ pub fn output_figures(scenario: &Scenario, set: &RunSet) -> Vec<Figure> {
                 &format!("{path}: output set, {}", run.autonomy),
                 dom,
                 [0.0, 1.05],
-                system.outputs()[*output].name(),
-                "membership",
+                &output_label(system.outputs()[*output].name(), dom),
+                "membership grade (0-1)",
             );
             chart.band(&agg.x, &agg.lower, &agg.upper, "#1f77b4");
             chart.line(&agg.x, &agg.upper, "#1f77b4", 1.5, false);
@@ -389,8 +469,10 @@ pub fn output_figures(scenario: &Scenario, set: &RunSet) -> Vec<Figure> {
                 &format!("cR {:.2}", r.score.upper),
                 2,
             );
-            chart.legend.push(("upper".into(), "#1f77b4".into(), false));
-            chart.legend.push(("lower".into(), "#1f77b4".into(), true));
+            chart.key("upper membership", "#1f77b4", false);
+            chart.key("lower membership", "#1f77b4", true);
+            chart.key("cL, cR (type-reduced interval)", "#d62728", true);
+            chart.key("y (crisp score)", "#000000", false);
             out.push(Figure {
                 name: format!(
                     "output-{}-{}-{}.svg",

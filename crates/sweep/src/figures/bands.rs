@@ -1,12 +1,13 @@
 //! The score bands: the score against one parameter, a line and a shaded band per
 //! autonomy, with the threshold dashed.
 
+use grid::plot::{error_bar, num, segments};
 use grid::svg::PALETTE;
-use perform::figures::chart::{Chart, num};
-use svg::node::element::{Circle, ClipPath, Definitions, Group, Line, Rectangle};
+use perform::figures::chart::Chart;
+use svg::node::element::{Circle, ClipPath, Definitions, Group, Rectangle};
 
 use super::data::{Axis, Band, BandPoint};
-use super::layout::{Frame, Layout, Legend, Swatch, place, span};
+use super::layout::{Frame, Layout, Legend, Swatch, legend_of, place, span};
 
 /// Margins and plot size of a band figure, in pixels.
 const BAND_LEFT: f64 = 72.0;
@@ -38,7 +39,7 @@ fn band_legend(bands: &[Band], threshold: Option<f64>) -> Legend {
             format!("threshold {}", num(t)),
         ));
     }
-    Legend(entries)
+    legend_of(entries)
 }
 
 /// Where [`score_bands`] puts the plot and the legend.
@@ -130,21 +131,7 @@ fn draw_band(chart: &mut Chart, band: &Band, colour: &str) {
         let (cx, cy) = (chart.px(xs[p]), chart.py(means[p]));
         if pts.len() == 1 {
             let (lo, hi) = (chart.py(lower[p]), chart.py(upper[p]));
-            for (x1, x2, y1, y2) in [
-                (cx, cx, lo, hi),
-                (cx - 4.0, cx + 4.0, lo, lo),
-                (cx - 4.0, cx + 4.0, hi, hi),
-            ] {
-                g = g.add(
-                    Line::new()
-                        .set("x1", num(x1))
-                        .set("x2", num(x2))
-                        .set("y1", num(y1))
-                        .set("y2", num(y2))
-                        .set("stroke", colour)
-                        .set("stroke-width", 1.5),
-                );
-            }
+            g = segments(g, &error_bar(cx, lo, hi), colour, 1.5);
         }
         g = g.add(
             Circle::new()

@@ -1,7 +1,8 @@
 //! The maps' colours: the palettes, the definitions (no-data hatching, gradient) and the
 //! colour bar.
 
-use perform::figures::chart::{colour_map, num, ticks};
+use grid::plot::{num, tick_labels, ticks};
+use perform::figures::chart::colour_map;
 use svg::node::element::{
     Definitions, Group, Line, LinearGradient, Pattern, Rectangle, Stop, Text,
 };
@@ -95,34 +96,6 @@ pub(super) fn definitions(hatch: &str, gradient: &str, palette: Palette) -> Defi
         );
     }
     Definitions::new().add(pattern).add(grad)
-}
-
-/// Tick labels with as many decimals as the step needs (at most six), the same for all:
-/// `0.0, 2.5, 5.0`; `0.001, 0.002`.
-pub(super) fn tick_labels(ts: &[f64]) -> Vec<String> {
-    let step = match ts {
-        [a, b, ..] => (b - a).abs(),
-        _ => 1.0,
-    };
-    let decimals = (0..6)
-        .find(|&d| {
-            let s = step * 10f64.powi(d);
-            (s - s.round()).abs() < 1e-6 * s.max(1.0)
-        })
-        .unwrap_or(6) as usize;
-    ts.iter()
-        .map(|t| {
-            let s = format!("{t:.decimals$}");
-            if s.trim_start_matches('-')
-                .chars()
-                .all(|c| c == '0' || c == '.')
-            {
-                s.trim_start_matches('-').to_string()
-            } else {
-                s
-            }
-        })
-        .collect()
 }
 
 /// The colour bar in `at`: the gradient, round ticks with labels, the threshold marked and

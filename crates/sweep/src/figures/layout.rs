@@ -1,44 +1,14 @@
 //! Where a figure puts its parts: its rectangles, the drawable ranges, and the legend each
-//! figure sets right of its plot.
+//! figure sets right of its plot (grid's [`grid::plot::Legend`], shared with every figure).
 
-use perform::figures::chart::{Chart, num};
-use svg::node::element::{Circle, Group, Line, Rectangle, Text};
+pub(super) use grid::plot::{CHAR_W, Legend, Swatch};
+use grid::plot::num;
+use perform::figures::chart::Chart;
+use svg::node::element::Circle;
 
-/// Average width of a character of the 12 px sans-serif text, for laying out margins.
-pub(super) const CHAR_W: f64 = 7.0;
-/// Height of one legend row in pixels.
-pub(super) const ROW: f64 = 18.0;
-
-/// A rectangle of a figure in SVG pixels (y grows downwards).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Frame {
-    /// Left edge.
-    pub x: f64,
-    /// Top edge.
-    pub y: f64,
-    /// Width.
-    pub width: f64,
-    /// Height.
-    pub height: f64,
-}
-
-impl Frame {
-    /// Whether the two rectangles share interior points (touching edges do not count).
-    pub fn overlaps(&self, other: &Frame) -> bool {
-        self.x < other.x + other.width
-            && other.x < self.x + self.width
-            && self.y < other.y + other.height
-            && other.y < self.y + self.height
-    }
-
-    /// Whether `other` lies inside this rectangle (edges included).
-    pub fn contains(&self, other: &Frame) -> bool {
-        other.x >= self.x
-            && other.y >= self.y
-            && other.x + other.width <= self.x + self.width
-            && other.y + other.height <= self.y + self.height
-    }
-}
+/// A rectangle of a figure in SVG pixels (y grows downwards): grid's [`Rect`], the one
+/// every figure shares.
+pub use grid::plot::Rect as Frame;
 
 /// Where a figure puts its parts, in SVG pixels.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -80,104 +50,30 @@ pub(super) fn span(r: (f64, f64)) -> [f64; 2] {
     }
 }
 
-/// A legend entry's swatch.
-pub(super) enum Swatch {
-    /// A line, dashed or solid, with a white halo (the contour) or without.
-    Line {
-        colour: String,
-        dashed: bool,
-        halo: bool,
-    },
-    /// A line over a shaded band.
-    Band { colour: String },
-    /// The no-data hatching.
-    Hatch { pattern: String },
-    /// A design point's marker.
-    Dot,
+/// The legend of `entries` (swatch, label), top-down.
+pub(super) fn legend_of(entries: Vec<(Swatch, String)>) -> Legend {
+    let mut legend = Legend::default();
+    for (swatch, label) in entries {
+        legend.push(swatch, label);
+    }
+    legend
 }
 
-/// The legend: entries top-down, each a swatch and a label.
-pub(super) struct Legend(pub(super) Vec<(Swatch, String)>);
-
-impl Legend {
-    fn width(&self) -> f64 {
-        let widest = self
-            .0
-            .iter()
-            .map(|e| e.1.chars().count())
-            .max()
-            .unwrap_or(0);
-        24.0 + 8.0 + CHAR_W * widest as f64 + 8.0
+/// The legend swatch of cells without data: the hatching `pattern`.
+pub(super) fn hatch(pattern: String) -> Swatch {
+    Swatch::Fill {
+        fill: format!("url(#{pattern})"),
+        stroke: Some("#808080".into()),
+        dashed: false,
     }
+}
 
-    pub(super) fn frame(&self, x: f64, y: f64) -> Option<Frame> {
-        (!self.0.is_empty()).then(|| Frame {
-            x,
-            y,
-            width: self.width(),
-            height: ROW * self.0.len() as f64 + 6.0,
-        })
-    }
-
-    pub(super) fn draw(&self, at: &Frame) -> Group {
-        let mut g = Group::new().set("class", "legend");
-        for (k, (swatch, label)) in self.0.iter().enumerate() {
-            let y = at.y + ROW * (k as f64 + 0.5) + 3.0;
-            let (x0, x1) = (at.x + 4.0, at.x + 28.0);
-            let line = |colour: &str, width: f64| {
-                Line::new()
-                    .set("x1", num(x0))
-                    .set("x2", num(x1))
-                    .set("y1", num(y))
-                    .set("y2", num(y))
-                    .set("stroke", colour.to_string())
-                    .set("stroke-width", num(width))
-            };
-            g = match swatch {
-                Swatch::Line {
-                    colour,
-                    dashed,
-                    halo,
-                } => {
-                    if *halo {
-                        g = g.add(line("#ffffff", 5.0));
-                    }
-                    let mut l = line(colour, 2.0);
-                    if *dashed {
-                        l = l.set("stroke-dasharray", "6 3");
-                    }
-                    g.add(l)
-                }
-                Swatch::Band { colour } => g
-                    .add(
-                        Rectangle::new()
-                            .set("x", num(x0))
-                            .set("y", num(y - 6.0))
-                            .set("width", num(x1 - x0))
-                            .set("height", 12)
-                            .set("fill", colour.clone())
-                            .set("fill-opacity", 0.3),
-                    )
-                    .add(line(colour, 2.0)),
-                Swatch::Hatch { pattern } => g.add(
-                    Rectangle::new()
-                        .set("x", num(x0))
-                        .set("y", num(y - 6.0))
-                        .set("width", num(x1 - x0))
-                        .set("height", 12)
-                        .set("fill", format!("url(#{pattern})"))
-                        .set("stroke", "#808080")
-                        .set("stroke-width", 0.5),
-                ),
-                Swatch::Dot => g.add(dot((x0 + x1) / 2.0, y)),
-            };
-            g = g.add(
-                Text::new(label.clone())
-                    .set("x", num(x1 + 8.0))
-                    .set("y", num(y + 4.0)),
-            );
-        }
-        g
+/// The legend swatch of a design point, as [`dot`] draws it.
+pub(super) fn dot_swatch() -> Swatch {
+    Swatch::Disc {
+        fill: "#ffffff".into(),
+        stroke: Some("#000000".into()),
+        radius: 2.0,
     }
 }
 

@@ -1,16 +1,20 @@
 //! The heat maps: a value over two parameters with the threshold contour, the colour bar
 //! and the legend; the success-rate map; the mean and interval-width maps side by side.
 
-use perform::figures::chart::{Chart, num, ticks};
+use grid::plot::{num, ticks};
+use perform::figures::chart::Chart;
 use svg::Document;
 use svg::node::Blob;
 use svg::node::element::{Group, Polyline, Rectangle, Title};
 
 use super::cells::{Cells, RASTER, cells_of};
-use super::colour::{BAR_GAP, BAR_W, Palette, TICK, colour_bar, definitions, tick_labels};
+use super::colour::{BAR_GAP, BAR_W, Palette, TICK, colour_bar, definitions};
 use super::contour::contour;
 use super::data::Map2;
-use super::layout::{CHAR_W, Frame, Layout, Legend, Swatch, dot, place, span};
+use super::layout::{
+    CHAR_W, Frame, Layout, Legend, Swatch, dot, dot_swatch, hatch, legend_of, place, span,
+};
+use grid::plot::tick_labels;
 
 /// Margins and plot size of a map, in pixels.
 const MAP_LEFT: f64 = 72.0;
@@ -55,16 +59,14 @@ fn map_legend(
     };
     if missing {
         entries.push((
-            Swatch::Hatch {
-                pattern: format!("{id}-no-data"),
-            },
+            hatch(format!("{id}-no-data")),
             "no data".into(),
         ));
     }
     if scattered {
-        entries.push((Swatch::Dot, "design point".into()));
+        entries.push((dot_swatch(), "design point".into()));
     }
-    Legend(entries)
+    legend_of(entries)
 }
 
 impl Map2 {
