@@ -321,7 +321,8 @@ pub fn requirements_table(checks: &[Check]) -> HtmlTable {
     }
 }
 
-/// The page of a run: facts, [`run_tables`]' tables and the figures.
+/// The page of a run: facts, the tables (requirements, scores, roll-up; then fuzzy inputs
+/// and metrics after the figures) and the figures.
 pub fn run_page(
     scenario: &Scenario,
     set: &RunSet,
