@@ -44,18 +44,33 @@ pub fn finish(outcome: Outcome) -> ExitCode {
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
         Err(Failure::Evaluation(e)) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", render(&e));
             ExitCode::from(1)
         }
         Err(Failure::BadInput(e)) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", render(&e));
             ExitCode::from(2)
         }
         Err(Failure::Interrupted(e, signal)) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", render(&e));
             ExitCode::from(u8::try_from(128 + signal).unwrap_or(u8::MAX))
         }
     }
+}
+
+/// The error and its causes joined by ": ", each cause said once: an error whose message
+/// already quotes its source (`cannot read x: out of memory`) is not followed by the
+/// source again ("out of memory: out of memory" before).
+pub fn render(e: &anyhow::Error) -> String {
+    let mut text = e.to_string();
+    for cause in e.chain().skip(1) {
+        let c = cause.to_string();
+        if !c.is_empty() && !text.contains(&c) {
+            text.push_str(": ");
+            text.push_str(&c);
+        }
+    }
+    text
 }
 
 /// Ends the process quietly with exit code 0 when standard output is a pipe its reader
@@ -88,6 +103,43 @@ fn is_closed_stdout(message: &str) -> bool {
 
 #[cfg(test)]
 mod tests {
+    /// An error that quotes its source in its message, as `#[error("...: {source}")]` does.
+    #[derive(Debug)]
+    struct Quoting {
+        path: String,
+        source: std::io::Error,
+    }
+
+    impl std::fmt::Display for Quoting {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            write!(f, "cannot read {}: {}", self.path, self.source)
+        }
+    }
+
+    impl std::error::Error for Quoting {
+        fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+            Some(&self.source)
+        }
+    }
+
+    #[test]
+    fn a_cause_already_quoted_is_not_repeated() {
+        let io = std::io::Error::new(std::io::ErrorKind::OutOfMemory, "out of memory");
+        let e = anyhow::Error::new(Quoting {
+            path: "map.pgm".into(),
+            source: io,
+        });
+        // anyhow's own chain says the source twice.
+        assert_eq!(
+            format!("{e:#}"),
+            "cannot read map.pgm: out of memory: out of memory"
+        );
+        assert_eq!(super::render(&e), "cannot read map.pgm: out of memory");
+        // Causes not yet said are kept, in order.
+        let e = anyhow::anyhow!("inner").context("middle").context("outer");
+        assert_eq!(super::render(&e), "outer: middle: inner");
+    }
+
     use super::is_closed_stdout;
 
     #[test]

@@ -19,6 +19,7 @@ mod report;
 mod report_compare;
 mod run;
 mod run_checks;
+mod run_tables;
 mod score;
 mod signals;
 mod sweep_html;

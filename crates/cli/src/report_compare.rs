@@ -180,7 +180,7 @@ pub fn diff(
             })
             .collect();
         if !rows.is_empty() {
-            print!("{}", crate::run::table(&header, &rows));
+            print!("{}", crate::text_table::table(&header, &rows));
         }
         for (which, list) in [("A", &only_a), ("B", &only_b)] {
             for r in list {

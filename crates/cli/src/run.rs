@@ -3,10 +3,8 @@
 use crate::exit::{Failure, Outcome, bad_input, evaluation};
 use crate::signals;
 use clap::Args;
-use perform::evaluate::ItemScore;
 use perform::report::{WriteOptions, report_json, write_outputs};
-use perform::{MetricValue, PerformError, RunOptions, RunSet, Scenario, Score};
-use std::fmt::Write as _;
+use perform::{PerformError, RunOptions, Scenario};
 use std::path::PathBuf;
 
 /// 2^53 - 1: the largest integer a JSON reader that parses numbers as doubles (JavaScript,
@@ -115,10 +113,14 @@ pub fn run(args: RunArgs) -> Outcome {
             signal,
         ));
     }
+    // Warnings go to stderr, apart from the tables or JSON on stdout.
+    for w in crate::run_tables::warnings(&set) {
+        eprintln!("warning: {w}");
+    }
     if args.json {
         println!("{}", report_json(&set).map_err(evaluation)?);
     } else {
-        print!("{}", tables(&scenario, &set));
+        print!("{}", crate::run_tables::tables(&scenario, &set));
         println!(
             "\nwrote {} ({} {}, {} {})",
             files.report.display(),
@@ -156,178 +158,4 @@ pub fn run(args: RunArgs) -> Outcome {
             failed.join("\n  ")
         )))
     }
-}
-
-fn fmt_value(v: &MetricValue) -> String {
-    match v {
-        MetricValue::Number(x) => format!("{x:.2}"),
-        MetricValue::Bool(b) => b.to_string(),
-        MetricValue::Term(t) => t.clone(),
-    }
-}
-
-fn fmt_score(s: &Score) -> String {
-    format!("{:.2} [{:.2}, {:.2}]", s.crisp, s.lower, s.upper)
-}
-
-/// Left-aligned text table.
-pub(crate) fn table(header: &[String], rows: &[Vec<String>]) -> String {
-    let n = header.len();
-    let mut widths: Vec<usize> = header.iter().map(|h| h.chars().count()).collect();
-    for r in rows {
-        for (i, c) in r.iter().enumerate().take(n) {
-            widths[i] = widths[i].max(c.chars().count());
-        }
-    }
-    let line = |cells: &[String]| -> String {
-        let mut s = String::new();
-        for (i, c) in cells.iter().enumerate().take(n) {
-            let pad = widths[i] - c.chars().count();
-            s.push_str(c);
-            if i + 1 < n {
-                s.push_str(&" ".repeat(pad + 2));
-            }
-        }
-        s.trim_end().to_string()
-    };
-    let mut out = line(header);
-    out.push('\n');
-    out.push_str(
-        &widths
-            .iter()
-            .map(|w| "-".repeat(*w))
-            .collect::<Vec<_>>()
-            .join("  "),
-    );
-    out.push('\n');
-    for r in rows {
-        out.push_str(&line(r));
-        out.push('\n');
-    }
-    out
-}
-
-fn item_rows<'a>(prefix: &str, s: &'a ItemScore, out: &mut Vec<(String, &'a ItemScore)>) {
-    let name = if prefix.is_empty() {
-        s.name.clone()
-    } else {
-        format!("{prefix}/{}", s.name)
-    };
-    out.push((name.clone(), s));
-    for c in &s.subtasks {
-        item_rows(&name, c, out);
-    }
-}
-
-/// The inputs-and-scores table per scored item (like Tables 7.8-7.9), then the mission
-/// roll-up (Tables 8.4, 8.5, 8.9).
-pub fn tables(scenario: &Scenario, set: &RunSet) -> String {
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "scenario {} (sha256:{}), seed {}{}",
-        scenario.name,
-        &scenario.hash[..12],
-        set.seed,
-        if set.fast { ", fast mode" } else { "" }
-    );
-    let instances: std::collections::BTreeSet<u32> = set.runs.iter().map(|r| r.instance).collect();
-    let multi = instances.len() > 1;
-    let label = |r: &perform::RunResult| {
-        if multi {
-            format!("{} #{}", r.autonomy, r.instance)
-        } else {
-            r.autonomy.clone()
-        }
-    };
-    // Every scored item, in scenario order, with the first run that scored it.
-    let mut names: Vec<String> = Vec::new();
-    for r in &set.runs {
-        let mut rows = Vec::new();
-        for sc in r
-            .tasks
-            .iter()
-            .filter_map(|t| t.scored.scoring())
-            .chain(r.objectives.iter().filter_map(|o| o.scored.scoring()))
-        {
-            item_rows("", sc, &mut rows);
-        }
-        for (n, _) in rows {
-            if !names.contains(&n) {
-                names.push(n);
-            }
-        }
-    }
-    for name in &names {
-        let mut header: Vec<String> = vec!["autonomy".into()];
-        let mut rows: Vec<Vec<String>> = Vec::new();
-        let mut method = String::new();
-        for r in &set.runs {
-            let mut items = Vec::new();
-            for sc in r
-                .tasks
-                .iter()
-                .filter_map(|t| t.scored.scoring())
-                .chain(r.objectives.iter().filter_map(|o| o.scored.scoring()))
-            {
-                item_rows("", sc, &mut items);
-            }
-            let Some((_, it)) = items.into_iter().find(|(n, _)| n == name) else {
-                continue;
-            };
-            method.clone_from(&it.method);
-            if header.len() == 1 {
-                for i in &it.inputs {
-                    header.push(format!("{} [{}]", i.input, i.metric));
-                }
-                header.push("score [lower, upper]".into());
-            }
-            let mut row = vec![label(r)];
-            for i in &it.inputs {
-                row.push(fmt_value(&i.value));
-            }
-            row.push(fmt_score(&it.score));
-            rows.push(row);
-        }
-        let _ = writeln!(s, "\n{name} ({method})");
-        s.push_str(&table(&header, &rows));
-    }
-    // Mission roll-up: each top-level entry's score and applied weight.
-    let mut header: Vec<String> = vec!["autonomy".into()];
-    let mut rows = Vec::new();
-    for r in &set.runs {
-        let mut row = vec![label(r)];
-        match (&r.score_tree, &r.mission) {
-            (Some(tree), Some(m)) => {
-                if header.len() == 1 {
-                    for c in &tree.children {
-                        header.push(format!("{} (w {:.3})", c.name, c.applied_weight));
-                    }
-                    header.push(format!("mission {}", scenario.mission.name()));
-                }
-                for c in &tree.children {
-                    row.push(format!("{:.2}", c.score.crisp));
-                }
-                row.push(fmt_score(m));
-            }
-            _ => row.push("failed: see the error below".into()),
-        }
-        rows.push(row);
-    }
-    let _ = writeln!(
-        s,
-        "\nmission roll-up ({})",
-        match scenario.weight_policy {
-            perform::WeightPolicy::Normalise => "weights normalised to sum to 1",
-            perform::WeightPolicy::AsGiven => "weights as given",
-        }
-    );
-    s.push_str(&table(&header, &rows));
-    let mut warnings: Vec<&String> = set.runs.iter().flat_map(|r| &r.warnings).collect();
-    warnings.sort();
-    warnings.dedup();
-    for w in warnings {
-        let _ = writeln!(s, "warning: {w}");
-    }
-    s
 }

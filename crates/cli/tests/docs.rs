@@ -189,7 +189,7 @@ fn the_walkthrough_runs_as_it_says() {
     );
     // The roll-up says how the weights were used, not the policy's internal name.
     assert!(
-        text.contains("\nmission roll-up (weights normalised to sum to 1)\n"),
+        text.contains("\nmission roll-up, scores 0-10 (weights normalised to sum to 1)\n"),
         "{text}"
     );
     assert!(text.contains("(2 trajectories, "), "{text}");

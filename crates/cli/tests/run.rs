@@ -48,12 +48,20 @@ fn run_named(name: &str, extra: &[&str]) -> (PathBuf, Value, String) {
     args.extend_from_slice(extra);
     let o = perform(&args);
     let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
+    let stderr = String::from_utf8_lossy(&o.stderr).into_owned();
     assert!(
         o.status.success(),
-        "case study {n}: exit {:?}\nstdout:\n{stdout}\nstderr:\n{}",
+        "case study {n}: exit {:?}\nstdout:\n{stdout}\nstderr:\n{stderr}",
         o.status.code(),
-        String::from_utf8_lossy(&o.stderr)
     );
+    // Warnings go to stderr, never among the tables; the tables and JSON stay on stdout.
+    assert!(!stdout.contains("warning:"), "{stdout}");
+    // The tests read both streams as one text, but for JSON, which stdout holds alone.
+    let stdout = if extra.contains(&"--json") {
+        stdout
+    } else {
+        format!("{stdout}{stderr}")
+    };
     let report: Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
     (dir, report, stdout)
@@ -522,4 +530,73 @@ score = {{ prior = 5.0 }}
     // The descent is long (a curve round the U), so equal paths are no accident.
     assert!(a.len() > 100, "{} points", a.len());
     assert_eq!(a, b);
+}
+
+/// Issue 16 item 9: a multi-instance run shows what each instance drew and a summary of
+/// each autonomy's mission score over the instances, computed here from report.json.
+#[test]
+fn multi_instance_runs_show_drawn_values_and_a_summary_per_autonomy() {
+    let dir = out_dir("multi-instance");
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(repo("fixtures/case-study-1.toml"))
+        .unwrap()
+        .replace("seed = 1\n", "seed = 1\ninstances = 3\n")
+        .replace(
+            "[vehicle]\nmodel = \"tupps\"\nstart = [1.5, 6.0]",
+            "[vehicle]\nmodel = \"tupps\"\nstart = [1.5, { range = [5.0, 7.0] }]",
+        );
+    // Beside the fixture, so its relative FIS paths resolve.
+    let scenario = repo("fixtures/multi-instance-test.toml");
+    std::fs::write(&scenario, text).unwrap();
+    let out = dir.join("out");
+    let o = perform(&[
+        "run",
+        scenario.to_str().unwrap(),
+        "--fast",
+        "--no-figures",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    std::fs::remove_file(&scenario).ok();
+    let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(
+        o.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let report: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let runs = report["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 9, "3 autonomies x 3 instances");
+    // The drawn start y of each instance, as the table prints it (3 decimals).
+    let drawn = stdout
+        .split("\ndrawn parameters (SI units)\n")
+        .nth(1)
+        .expect("a drawn-parameters table");
+    for i in 0..3u64 {
+        let run = runs.iter().find(|r| r["instance"] == i).unwrap();
+        let y = run["parameters"]["vehicle.start.y"].as_f64().unwrap();
+        assert!((5.0..=7.0).contains(&y), "{y}");
+        assert!(
+            drawn.contains(&format!("#{i}  ")) && drawn.contains(&format!("{y:.3}")),
+            "{drawn}"
+        );
+    }
+    // The summary: mean and sample standard deviation over the instances.
+    let summary = stdout
+        .split("\nmission score over instances, 0-10\n")
+        .nth(1)
+        .expect("a summary table");
+    let scores: Vec<f64> = runs
+        .iter()
+        .filter(|r| r["autonomy"] == "PRM")
+        .map(|r| r["mission"]["crisp"].as_f64().unwrap())
+        .collect();
+    let mean = scores.iter().sum::<f64>() / 3.0;
+    let sd = (scores.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / 2.0).sqrt();
+    let row = summary.lines().find(|l| l.starts_with("PRM ")).unwrap();
+    let cells: Vec<&str> = row.split_whitespace().collect();
+    assert_eq!(cells[1..4], ["3", "0", &format!("{mean:.2}")], "{row}");
+    assert_eq!(cells[4], format!("{sd:.2}"), "{row}");
+    std::fs::remove_dir_all(&dir).ok();
 }
