@@ -342,7 +342,10 @@ fn legend_and_classes(svg: &str) -> (Vec<String>, std::collections::BTreeMap<Str
     for event in svg::read(svg).unwrap() {
         match event {
             Event::Tag(name, kind, attrs) => {
-                let class = attrs.get("class").map(|c| c.to_string()).unwrap_or_default();
+                let class = attrs
+                    .get("class")
+                    .map(|c| c.to_string())
+                    .unwrap_or_default();
                 if name == "g" && kind != Type::End {
                     *classes.entry(class.clone()).or_insert(0) += 1;
                 }
@@ -401,7 +404,10 @@ series = { name = "heuristic_weight", values = [1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.
         ("open-a-star-connectivity-length-2.svg", 5),
     ] {
         let (legend, classes) = legend_and_classes(svg_of(name));
-        let series = legend.iter().filter(|t| t.starts_with("heuristic_weight")).count();
+        let series = legend
+            .iter()
+            .filter(|t| t.starts_with("heuristic_weight"))
+            .count();
         assert_eq!(series, lines, "{name}: {legend:?}");
         assert!(legend.contains(&"one standard deviation over the seeds".to_string()));
         // Every case succeeded on the open map: no cross, nothing keyed as failed.
@@ -411,11 +417,17 @@ series = { name = "heuristic_weight", values = [1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.
     // cross: 4 lines x 2 values, and the legend says what a cross is.
     let (legend, classes) = legend_and_classes(svg_of("walled-a-star-connectivity-length-1.svg"));
     assert_eq!(classes.get("failed"), Some(&8));
-    assert!(legend.contains(&"no seed succeeded (no value)".to_string()), "{legend:?}");
+    assert!(
+        legend.contains(&"no seed succeeded (no value)".to_string()),
+        "{legend:?}"
+    );
     // 18 first paths on the open map: three panels (6 each), each legend naming its six.
     let (legend, classes) = legend_and_classes(svg_of("open-a-star-connectivity-paths.svg"));
     assert_eq!(classes.get("panel"), Some(&3));
     assert_eq!(classes.get("legend"), Some(&3));
-    let paths = legend.iter().filter(|t| t.starts_with("heuristic_weight")).count();
+    let paths = legend
+        .iter()
+        .filter(|t| t.starts_with("heuristic_weight"))
+        .count();
     assert_eq!(paths, 18, "{legend:?}");
 }

@@ -403,7 +403,10 @@ mod tests {
         // y: 0 up to 4 (the 2 + 1 bar is lower), with 5 % headroom: 4.2.
         let (x, y) = ranges(&series, [0.0, Real::INFINITY]);
         // x: 1 to 3 and 3 % of the span (0.06) either side.
-        assert!((x[0] - 0.94).abs() < 1e-12 && (x[1] - 3.06).abs() < 1e-12, "{x:?}");
+        assert!(
+            (x[0] - 0.94).abs() < 1e-12 && (x[1] - 3.06).abs() < 1e-12,
+            "{x:?}"
+        );
         assert!(
             (y[0] - 0.0).abs() < 1e-12 && (y[1] - 4.2).abs() < 1e-12,
             "{y:?}"

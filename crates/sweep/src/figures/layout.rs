@@ -1,8 +1,8 @@
 //! Where a figure puts its parts: its rectangles, the drawable ranges, and the legend each
 //! figure sets right of its plot (grid's [`grid::plot::Legend`], shared with every figure).
 
-pub(super) use grid::plot::{CHAR_W, Legend, Swatch};
 use grid::plot::num;
+pub(super) use grid::plot::{CHAR_W, Legend, Swatch};
 use perform::figures::chart::Chart;
 use svg::node::element::Circle;
 

@@ -58,10 +58,7 @@ fn map_legend(
         None => (true, false),
     };
     if missing {
-        entries.push((
-            hatch(format!("{id}-no-data")),
-            "no data".into(),
-        ));
+        entries.push((hatch(format!("{id}-no-data")), "no data".into()));
     }
     if scattered {
         entries.push((dot_swatch(), "design point".into()));
