@@ -120,6 +120,35 @@ pub(crate) fn check_endpoints(
     Ok(())
 }
 
+/// Bytes a sampled node takes with its share of the index and edges: the estimate a node
+/// count is checked against [`Limits::max_memory`] with, before anything is allocated.
+pub(crate) const BYTES_PER_NODE: u64 = 64;
+
+/// `Ok` if `value` (nodes, neighbours, iterations) is within `limit` and, at
+/// [`BYTES_PER_NODE`] each, within the memory limit.
+pub(crate) fn check_limit(limits: &Limits, limit: Limit, value: u64) -> Result<(), PlanError> {
+    limits.check(limit, value)?;
+    limits.check_memory(value, BYTES_PER_NODE)?;
+    Ok(())
+}
+
+/// A budget parameter resolved within `limits`: `explicit` when non-zero (an error when
+/// over `limit` or the memory it would take), else `derive()` capped at what the limits
+/// allow, so a huge map cannot derive a budget the machine cannot hold.
+pub(crate) fn limited_budget(
+    explicit: u64,
+    derive: impl FnOnce() -> u64,
+    limit: Limit,
+    limits: &Limits,
+) -> Result<u64, PlanError> {
+    if explicit == 0 {
+        let cap = limits.max(limit).min(limits.max_memory / BYTES_PER_NODE);
+        return Ok(derive().min(cap));
+    }
+    check_limit(limits, limit, explicit)?;
+    Ok(explicit)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -154,33 +183,4 @@ mod tests {
             "parameter step_size = -2.5 is invalid: must be a finite number > 0"
         );
     }
-}
-
-/// Bytes a sampled node takes with its share of the index and edges: the estimate a node
-/// count is checked against [`Limits::max_memory`] with, before anything is allocated.
-pub(crate) const BYTES_PER_NODE: u64 = 64;
-
-/// `Ok` if `value` (nodes, neighbours, iterations) is within `limit` and, at
-/// [`BYTES_PER_NODE`] each, within the memory limit.
-pub(crate) fn check_limit(limits: &Limits, limit: Limit, value: u64) -> Result<(), PlanError> {
-    limits.check(limit, value)?;
-    limits.check_memory(value, BYTES_PER_NODE)?;
-    Ok(())
-}
-
-/// A budget parameter resolved within `limits`: `explicit` when non-zero (an error when
-/// over `limit` or the memory it would take), else `derive()` capped at what the limits
-/// allow, so a huge map cannot derive a budget the machine cannot hold.
-pub(crate) fn limited_budget(
-    explicit: u64,
-    derive: impl FnOnce() -> u64,
-    limit: Limit,
-    limits: &Limits,
-) -> Result<u64, PlanError> {
-    if explicit == 0 {
-        let cap = limits.max(limit).min(limits.max_memory / BYTES_PER_NODE);
-        return Ok(derive().min(cap));
-    }
-    check_limit(limits, limit, explicit)?;
-    Ok(explicit)
 }
