@@ -40,7 +40,7 @@ pub struct RunArgs {
     pub mcap: bool,
     /// Also write runs.geojson: trajectories, planned paths, obstacles, start and goals in
     /// longitude and latitude, with autonomy, task and score properties. Needs the
-    /// scenario's [origin].
+    /// scenario's `[origin]`.
     #[arg(long)]
     pub geojson: bool,
     /// Bounds on the scenario and the files it references.

@@ -1,5 +1,5 @@
 //! Runs written for viewers and GIS tools (issue 17): one MCAP file per run for Foxglove
-//! ([`mcap`]) and the run set as GeoJSON ([`geojson`]), both from the same per-run world
+//! ([`mcap`]) and the run set as GeoJSON ([`mod@geojson`]), both from the same per-run world
 //! ([`scene`]). [`crate::report::write_outputs`] writes them into the output directory when
 //! [`crate::report::WriteOptions`] asks.
 

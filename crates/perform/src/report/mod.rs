@@ -247,7 +247,7 @@ pub struct WriteOptions<'a> {
     /// Write an MCAP file per run for Foxglove, `runs/<instance>-<autonomy>.mcap`
     /// ([`crate::export::mcap`]).
     pub mcap: bool,
-    /// Write the run set as GeoJSON, `runs.geojson` ([`crate::export::geojson`]); needs
+    /// Write the run set as GeoJSON, `runs.geojson` ([`crate::export::geojson()`]); needs
     /// the scenario's `[origin]`.
     pub geojson: bool,
 }

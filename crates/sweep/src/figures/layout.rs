@@ -6,7 +6,7 @@ pub(super) use grid::plot::{CHAR_W, Legend, Swatch};
 use perform::figures::chart::Chart;
 use svg::node::element::Circle;
 
-/// A rectangle of a figure in SVG pixels (y grows downwards): grid's [`Rect`], the one
+/// A rectangle of a figure in SVG pixels (y grows downwards): grid's [`grid::plot::Rect`], the one
 /// every figure shares.
 pub use grid::plot::Rect as Frame;
 
