@@ -154,7 +154,16 @@ pub fn run(args: ScoreArgs) -> Outcome {
     }
     println!("\nscore ({})", scored.scoring.method);
     for i in &scored.scoring.inputs {
-        println!("  {} <- {} = {}", i.input, i.metric, i.value);
+        match i.saturated_to {
+            Some(bound) => println!(
+                "  {} <- {} = {} (outside the input's domain: scored as {bound})",
+                i.input, i.metric, i.value
+            ),
+            None => println!("  {} <- {} = {}", i.input, i.metric, i.value),
+        }
+    }
+    for note in scored.scoring.saturation_notes() {
+        eprintln!("warning: {note}");
     }
     let s = scored.score();
     println!("  {:.2} [{:.2}, {:.2}]", s.crisp, s.lower, s.upper);

@@ -233,3 +233,58 @@ fn malformed_logs_and_unknown_tasks_exit_2_with_specific_messages() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Issue 15: an input outside its fuzzy system's domain is scored at the bound and said so
+/// in the text (marked), on stderr (a warning) and in the JSON (`saturated_to`). Case I's
+/// 5-set system takes distance in [16, 32] m (the MOOS scenario rescales 400-800 m onto it)
+/// and cpa in [0, 4] m (fixtures/fis/case-study-1-5set.toml).
+#[test]
+fn inputs_outside_the_fuzzy_domain_are_reported_as_saturated() {
+    let dir = temp_dir("saturated");
+    let scenario = moos_scenario(&dir);
+    let alog = repo("fixtures/data/moos/transit.alog");
+    let args = [
+        "score",
+        alog.to_str().unwrap(),
+        "--scenario",
+        scenario.to_str().unwrap(),
+        "--task",
+        "transit",
+    ];
+    let o = perform(&[&args[..], &["--json"]].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let domains = [("distance", 16.0, 32.0), ("cpa", 0.0, 4.0)];
+    let mut outside = 0;
+    for i in v["scoring"]["inputs"].as_array().unwrap() {
+        let &(_, lo, hi) = domains.iter().find(|d| i["input"] == d.0).unwrap();
+        let crisp = i["crisp"].as_f64().unwrap();
+        match i.get("saturated_to") {
+            Some(b) => {
+                outside += 1;
+                assert!(!(lo..=hi).contains(&crisp), "{i}");
+                assert_eq!(b.as_f64().unwrap(), crisp.clamp(lo, hi), "{i}");
+            }
+            None => assert!((lo..=hi).contains(&crisp), "{i}"),
+        }
+    }
+    // The log passes the obstacle at about 30 m, far beyond cpa's 4 m; the distance,
+    // 415.9 m rescaled to 16.6, is inside.
+    assert_eq!(outside, 1, "{}", v["scoring"]);
+    let text = perform(&args);
+    let stdout = String::from_utf8_lossy(&text.stdout);
+    let stderr = String::from_utf8_lossy(&text.stderr);
+    assert_eq!(
+        stdout
+            .matches("(outside the input's domain: scored as")
+            .count(),
+        outside,
+        "{stdout}"
+    );
+    assert_eq!(
+        stderr.matches("is outside the domain of input").count(),
+        outside,
+        "{stderr}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
