@@ -5,6 +5,7 @@
 #![allow(clippy::print_stdout, clippy::print_stderr)]
 
 mod compare;
+mod completions;
 mod exit;
 mod fis;
 mod fis_encode;
@@ -27,7 +28,7 @@ mod sweeps;
 mod text_table;
 mod verify;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand};
 use std::process::ExitCode;
 
 /// Plan, simulate and score autonomous marine-vehicle missions.
@@ -73,6 +74,20 @@ enum Command {
         #[arg(value_enum)]
         what: list::What,
     },
+    /// Print a shell completion script (bash, zsh, fish, elvish, powershell), e.g.
+    /// `perform-cli completions bash > ~/.local/share/bash-completion/completions/perform-cli`.
+    Completions {
+        /// The shell.
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
+    /// Print the man page (roff), or write one page per command into a directory.
+    Man {
+        /// Directory for perform-cli.1, perform-cli-run.1, ... (default: the main page on
+        /// stdout).
+        #[arg(long)]
+        out: Option<std::path::PathBuf>,
+    },
 }
 
 fn main() -> ExitCode {
@@ -90,6 +105,8 @@ fn main() -> ExitCode {
         Command::Init(args) => init::run(args),
         Command::List { what } => list::run(what),
         Command::Report(cmd) => report::run(cmd),
+        Command::Completions { shell } => completions::completions(shell, Cli::command()),
+        Command::Man { out } => completions::man(Cli::command(), out.as_deref()),
     };
     exit::finish(outcome)
 }

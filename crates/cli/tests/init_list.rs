@@ -78,3 +78,44 @@ fn list_names_metrics_with_units_planners_with_defaults_and_presets() {
     assert_eq!(cols[cols.len() - 3..], ["0.9", "0.6", "0.45"], "{tupps}");
     assert!(text.contains("remus100"), "{text}");
 }
+
+/// Issue 16: completions and man pages come from the argument definitions, so every
+/// subcommand and flag the parser knows is in them.
+#[test]
+fn completions_and_man_pages_cover_every_command() {
+    let o = perform(&["completions", "bash"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let bash = stdout(&o);
+    assert!(bash.contains("_perform__cli()"), "{bash}");
+    for word in [
+        "run",
+        "score",
+        "sweep",
+        "--max-nodes",
+        "--geojson",
+        "--topic",
+    ] {
+        assert!(
+            bash.contains(word),
+            "{word} missing from the bash completions"
+        );
+    }
+    assert_eq!(perform(&["completions", "tcsh"]).status.code(), Some(2));
+    let o = perform(&["man"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let page = stdout(&o);
+    assert!(
+        page.starts_with(".ie") || page.contains(".TH perform-cli 1"),
+        "{page}"
+    );
+    assert!(page.contains("completions"), "{page}");
+    let dir = std::env::temp_dir().join(format!("perform-man-{}", std::process::id()));
+    let o = perform(&["man", "--out", dir.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let run = std::fs::read_to_string(dir.join("perform-cli-run.1")).unwrap();
+    assert!(run.contains(".TH perform-cli-run 1"), "{run}");
+    assert!(run.contains("max\\-iterations"), "{run}");
+    assert!(dir.join("perform-cli-sweep.1").is_file());
+    assert!(dir.join("perform-cli-fis-eval.1").is_file());
+    std::fs::remove_dir_all(&dir).ok();
+}
