@@ -268,7 +268,13 @@ fn a_closed_stdout_pipe_ends_run_json_and_plan_quietly_with_exit_0() {
     for args in cases {
         let o = closed_stdout(&args);
         assert_eq!(o.status.code(), Some(0), "{args:?}: {}", stderr_of(&o));
-        assert_eq!(stderr_of(&o), "", "{args:?}");
+        // Quietly: no panic, no error; the run's own warnings (Case VI's weights sum to
+        // 1.002) still go to stderr, which is open.
+        let stderr = stderr_of(&o);
+        assert!(
+            stderr.lines().all(|l| l.starts_with("warning: ")),
+            "{args:?}: {stderr}"
+        );
     }
     std::fs::remove_dir_all(&dir).ok();
 }

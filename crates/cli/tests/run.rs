@@ -147,7 +147,7 @@ fn case_study_1_runs_writes_every_output_and_scores_every_autonomy() {
         "{stdout}"
     );
     assert!(
-        stdout.contains("distance [total_distance]  cpa [cpa]"),
+        stdout.contains("distance [total_distance, m]  cpa [cpa, m]"),
         "{stdout}"
     );
     assert!(stdout.contains("mission roll-up"), "{stdout}");
