@@ -160,7 +160,7 @@ fn read_files(
     let mut read: Vec<(i128, Decoded)> = Vec::with_capacity(info.messages as usize);
     for &(path, bytes) in files {
         let mut index = 0;
-        for m in mcap::MessageStream::new(bytes).map_err(mcap_error(path))? {
+        for m in checked_stream(bytes).map_err(mcap_error(path))? {
             let m = m.map_err(mcap_error(path))?;
             if m.channel.topic != info.name {
                 continue;
@@ -250,6 +250,69 @@ fn track_of(name: &Path, mut read: Vec<(i128, Decoded)>) -> Result<Ordered, Form
     })
 }
 
+/// The messages of `bytes`, after [`check_record_lengths`].
+fn checked_stream(bytes: &[u8]) -> Result<mcap::MessageStream<'_>, mcap::McapError> {
+    check_record_lengths(bytes)?;
+    mcap::MessageStream::new(bytes)
+}
+
+/// Refuses a record whose length runs past the file or chunk that holds it, before mcap's
+/// message stream reads the file: its chunk reader adds such a length without a bound
+/// (mcap 0.26 overflows on a length near 2^64; found by the `ros2_bag` fuzz target).
+fn check_record_lengths(bytes: &[u8]) -> Result<(), mcap::McapError> {
+    const MAGIC: usize = 8;
+    match bytes.get(MAGIC..) {
+        Some(records) => walk_records(records, true),
+        // Too short for the magic: the reader says so.
+        None => Ok(()),
+    }
+}
+
+/// Each record of `rest` (opcode, u64 length, body) fits what is left; a chunk's
+/// uncompressed records (when `top`) likewise fit the chunk.
+fn walk_records(mut rest: &[u8], top: bool) -> Result<(), mcap::McapError> {
+    const OPCODE_LEN: usize = 9;
+    const CHUNK: u8 = 0x06;
+    while let (Some(&opcode), Some(len)) = (rest.first(), rest.get(1..OPCODE_LEN)) {
+        let mut le = [0u8; 8];
+        le.copy_from_slice(len);
+        let len = u64::from_le_bytes(le);
+        let body_len = usize::try_from(len)
+            .ok()
+            .filter(|&l| l <= rest.len() - OPCODE_LEN)
+            .ok_or(mcap::McapError::RecordTooLarge { opcode, len })?;
+        let body = &rest[OPCODE_LEN..OPCODE_LEN + body_len];
+        if top
+            && opcode == CHUNK
+            && let Some(records) = uncompressed_chunk_records(body)
+        {
+            walk_records(records, false)?;
+        }
+        rest = &rest[OPCODE_LEN + body_len..];
+    }
+    Ok(())
+}
+
+/// The records of an uncompressed chunk body (start and end times, uncompressed size and
+/// CRC, compression name, records); `None` for a compressed or malformed one, which the
+/// reader refuses itself.
+fn uncompressed_chunk_records(body: &[u8]) -> Option<&[u8]> {
+    let u32_at = |at: usize| -> Option<usize> {
+        let b = body.get(at..at + 4)?;
+        usize::try_from(u32::from_le_bytes([b[0], b[1], b[2], b[3]])).ok()
+    };
+    let name_len = u32_at(28)?;
+    if name_len != 0 {
+        return None;
+    }
+    let at = 32;
+    let len = body.get(at..at + 8)?;
+    let mut le = [0u8; 8];
+    le.copy_from_slice(len);
+    let len = usize::try_from(u64::from_le_bytes(le)).ok()?;
+    body.get(at + 8..(at + 8).checked_add(len)?)
+}
+
 fn mcap_error(path: &Path) -> impl Fn(mcap::McapError) -> FormatError + '_ {
     move |source| FormatError::Mcap {
         path: path.to_path_buf(),
@@ -261,7 +324,7 @@ fn mcap_error(path: &Path) -> impl Fn(mcap::McapError) -> FormatError + '_ {
 fn topics(files: &[(&Path, &[u8])]) -> Result<BTreeMap<String, TopicInfo>, FormatError> {
     let mut topics: BTreeMap<String, TopicInfo> = BTreeMap::new();
     for &(path, bytes) in files {
-        for m in mcap::MessageStream::new(bytes).map_err(mcap_error(path))? {
+        for m in checked_stream(bytes).map_err(mcap_error(path))? {
             let m = m.map_err(mcap_error(path))?;
             let c = &m.channel;
             topics
