@@ -282,11 +282,12 @@ fn walk_records(mut rest: &[u8], top: bool) -> Result<(), mcap::McapError> {
             .filter(|&l| l <= rest.len() - OPCODE_LEN)
             .ok_or(mcap::McapError::RecordTooLarge { opcode, len })?;
         let body = &rest[OPCODE_LEN..OPCODE_LEN + body_len];
-        if top
-            && opcode == CHUNK
-            && let Some(records) = uncompressed_chunk_records(body)
-        {
-            walk_records(records, false)?;
+        if top && opcode == CHUNK {
+            match uncompressed_chunk_records(body) {
+                Some(Ok(records)) => walk_records(records, false)?,
+                Some(Err(())) => return Err(mcap::McapError::RecordTooLarge { opcode, len }),
+                None => {}
+            }
         }
         rest = &rest[OPCODE_LEN + body_len..];
     }
@@ -294,23 +295,26 @@ fn walk_records(mut rest: &[u8], top: bool) -> Result<(), mcap::McapError> {
 }
 
 /// The records of an uncompressed chunk body (start and end times, uncompressed size and
-/// CRC, compression name, records); `None` for a compressed or malformed one, which the
-/// reader refuses itself.
-fn uncompressed_chunk_records(body: &[u8]) -> Option<&[u8]> {
-    let u32_at = |at: usize| -> Option<usize> {
-        let b = body.get(at..at + 4)?;
-        usize::try_from(u32::from_le_bytes([b[0], b[1], b[2], b[3]])).ok()
+/// CRC, compression name, records): `None` for a compressed chunk (refused later), an error
+/// for a header or records length that runs past the chunk.
+fn uncompressed_chunk_records(body: &[u8]) -> Option<Result<&[u8], ()>> {
+    const NAME_LEN_AT: usize = 28;
+    const RECORDS_LEN_AT: usize = 32;
+    let Some(name) = body.get(NAME_LEN_AT..NAME_LEN_AT + 4) else {
+        return Some(Err(()));
     };
-    let name_len = u32_at(28)?;
-    if name_len != 0 {
+    if name != [0, 0, 0, 0] {
         return None;
     }
-    let at = 32;
-    let len = body.get(at..at + 8)?;
+    let Some(len) = body.get(RECORDS_LEN_AT..RECORDS_LEN_AT + 8) else {
+        return Some(Err(()));
+    };
     let mut le = [0u8; 8];
     le.copy_from_slice(len);
-    let len = usize::try_from(u64::from_le_bytes(le)).ok()?;
-    body.get(at + 8..(at + 8).checked_add(len)?)
+    let records = usize::try_from(u64::from_le_bytes(le))
+        .ok()
+        .and_then(|len| body.get(RECORDS_LEN_AT + 8..(RECORDS_LEN_AT + 8).checked_add(len)?));
+    Some(records.ok_or(()))
 }
 
 fn mcap_error(path: &Path) -> impl Fn(mcap::McapError) -> FormatError + '_ {
