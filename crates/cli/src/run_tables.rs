@@ -22,31 +22,6 @@ pub fn fmt_score(s: &Score) -> String {
     format!("{:.2} [{:.2}, {:.2}]", s.crisp, s.lower, s.upper)
 }
 
-/// Every scored item of `run` (subtasks as `parent/child`), in scenario order.
-fn scored_items(run: &RunResult) -> Vec<(String, &ItemScore)> {
-    fn walk<'a>(prefix: &str, s: &'a ItemScore, out: &mut Vec<(String, &'a ItemScore)>) {
-        let name = if prefix.is_empty() {
-            s.name.clone()
-        } else {
-            format!("{prefix}/{}", s.name)
-        };
-        out.push((name.clone(), s));
-        for c in &s.subtasks {
-            walk(&name, c, out);
-        }
-    }
-    let mut out = Vec::new();
-    for sc in run
-        .tasks
-        .iter()
-        .filter_map(|t| t.scored.scoring())
-        .chain(run.objectives.iter().filter_map(|o| o.scored.scoring()))
-    {
-        walk("", sc, &mut out);
-    }
-    out
-}
-
 /// `metric, unit` for a header: `total_distance, m`; a metric outside the catalogue (a
 /// given value) by its name alone.
 fn metric_with_unit(metric: &str) -> String {
@@ -84,7 +59,8 @@ pub fn tables(scenario: &Scenario, set: &RunSet) -> String {
     let multi = instances.len() > 1;
     // Each run's items by name, built once: a lookup per (item, run) keeps a scenario of
     // thousands of tasks linear.
-    let items: Vec<Vec<(String, &ItemScore)>> = set.runs.iter().map(scored_items).collect();
+    let items: Vec<Vec<(String, &ItemScore)>> =
+        set.runs.iter().map(RunResult::scored_items).collect();
     let by_name: Vec<HashMap<&str, &ItemScore>> = items
         .iter()
         .map(|v| v.iter().map(|(n, s)| (n.as_str(), *s)).collect())

@@ -131,6 +131,7 @@ pub mod instance;
 mod logged;
 pub mod metrics;
 pub mod mission;
+pub mod names;
 mod param;
 pub mod report;
 pub mod requirements;

@@ -178,6 +178,36 @@ pub struct RunResult {
 }
 
 impl RunResult {
+    /// Every scored item (tasks, then objectives) with its path name (`task/subtask`),
+    /// depth first, in scenario order.
+    pub fn scored_items(&self) -> Vec<(String, &crate::evaluate::ItemScore)> {
+        fn walk<'a>(
+            prefix: &str,
+            s: &'a crate::evaluate::ItemScore,
+            out: &mut Vec<(String, &'a crate::evaluate::ItemScore)>,
+        ) {
+            let name = if prefix.is_empty() {
+                s.name.clone()
+            } else {
+                format!("{prefix}/{}", s.name)
+            };
+            out.push((name.clone(), s));
+            for c in &s.subtasks {
+                walk(&name, c, out);
+            }
+        }
+        let mut out = Vec::new();
+        for s in self
+            .tasks
+            .iter()
+            .filter_map(|t| t.scored.scoring())
+            .chain(self.objectives.iter().filter_map(|o| o.scored.scoring()))
+        {
+            walk("", s, &mut out);
+        }
+        out
+    }
+
     /// Records `error` as why the run failed, unless an earlier failure is recorded.
     pub fn fail(&mut self, error: PerformError) {
         if self.outcome.0.is_none() {

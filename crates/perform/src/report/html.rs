@@ -6,7 +6,6 @@
 //! [`HtmlPage`] is the page's model; a sweep's report (`perform-cli sweep report --html`)
 //! fills one too.
 
-use crate::evaluate::ItemScore;
 use crate::figures::Figure;
 use crate::requirements::{Check, xml_escape};
 use crate::result::{RunResult, RunSet};
@@ -154,31 +153,6 @@ fn label(r: &RunResult) -> [String; 2] {
     [r.autonomy.clone(), r.instance.to_string()]
 }
 
-/// Every scored item of `r` with its path name (`task/subtask`), depth first.
-fn items(r: &RunResult) -> Vec<(String, &ItemScore)> {
-    fn walk<'a>(prefix: &str, s: &'a ItemScore, out: &mut Vec<(String, &'a ItemScore)>) {
-        let name = if prefix.is_empty() {
-            s.name.clone()
-        } else {
-            format!("{prefix}/{}", s.name)
-        };
-        out.push((name.clone(), s));
-        for c in &s.subtasks {
-            walk(&name, c, out);
-        }
-    }
-    let mut out = Vec::new();
-    for s in r
-        .tasks
-        .iter()
-        .filter_map(|t| t.scored.scoring())
-        .chain(r.objectives.iter().filter_map(|o| o.scored.scoring()))
-    {
-        walk("", s, &mut out);
-    }
-    out
-}
-
 /// The tables of a run set: the requirements if any, scores and roll-up first, then the
 /// detail (fuzzy inputs, metrics) for after the figures.
 fn run_tables(
@@ -220,7 +194,7 @@ fn run_tables(
         rows: Vec::new(),
     };
     for r in &set.runs {
-        for (name, it) in items(r) {
+        for (name, it) in r.scored_items() {
             let mut row: Vec<String> = label(r).into();
             row.extend([name.clone(), it.method.clone()]);
             row.extend(fmt_score(&it.score));

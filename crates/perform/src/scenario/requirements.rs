@@ -2,6 +2,7 @@
 //! autonomy name checked against the scenario's, with a suggestion for a misspelt one.
 
 use super::context::{Context, unknown};
+use crate::names::edit_distance;
 use crate::requirements::{On, Requirement};
 use serde::Deserialize;
 use toml::Spanned;
@@ -83,34 +84,6 @@ pub(super) fn did_you_mean<'a>(name: &str, known: &'a [String]) -> Option<&'a st
         .filter(|(d, _)| *d <= limit)
         .min_by_key(|(d, _)| *d)
         .map(|(_, k)| k.as_str())
-}
-
-/// Edit distance between `a` and `b` counting insertions, deletions, substitutions and
-/// swaps of two neighbouring characters as one edit each (the optimal string alignment
-/// distance: "PMR" is one edit from "PRM").
-fn edit_distance(a: &str, b: &str) -> usize {
-    let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
-    // d[i][j]: the distance between a[..i] and b[..j].
-    let mut d = vec![vec![0usize; b.len() + 1]; a.len() + 1];
-    for (i, row) in d.iter_mut().enumerate() {
-        row[0] = i;
-    }
-    for (j, cell) in d[0].iter_mut().enumerate() {
-        *cell = j;
-    }
-    for i in 1..=a.len() {
-        for j in 1..=b.len() {
-            let cost = usize::from(a[i - 1] != b[j - 1]);
-            let mut best = (d[i - 1][j] + 1)
-                .min(d[i][j - 1] + 1)
-                .min(d[i - 1][j - 1] + cost);
-            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
-                best = best.min(d[i - 2][j - 2] + 1);
-            }
-            d[i][j] = best;
-        }
-    }
-    d[a.len()][b.len()]
 }
 
 #[cfg(test)]
